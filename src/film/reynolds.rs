@@ -1,0 +1,859 @@
+//! One-dimensional average Reynolds equation across the ring face, with
+//! mass-conserving JFO cavitation, and (optionally) the ring's load balance solved
+//! in the same Newton iteration.
+//!
+//! # Equation
+//!
+//! In the ring frame the liner slides at `u` (= minus the piston velocity). With
+//! film fraction theta (theta = 1 in the full film; Elrod-Adams / JFO), the mass
+//! flux per unit circumference is
+//!
+//! q = -phi_x rho h^3/(12 eta) dp/dx + (u/2) rho theta (h_T + w_s sigma Phi_s)
+//!
+//! and conservation reads dq/dx + d(rho theta h_T)/dt = 0 (seed 001 eq 17, seed 002
+//! eq 4: Patir-Cheng average Reynolds; seed 000 eq 5 is its smooth, full-film form).
+//! Units: p [Pa], h [m], eta [Pa s], rho [kg/m^3], q [kg/(m s)].
+//!
+//! Complementarity (JFO): p - p_c >= 0, 1 - theta >= 0, (p - p_c)(1 - theta) = 0,
+//! written as the Fischer-Burmeister equation phi(a, b) = a + b - sqrt(a^2 + b^2) = 0
+//! and solved with a semismooth Newton method whose per-node Schur elimination keeps
+//! the linear system tridiagonal (Fischer-Burmeister-Newton-Schur, Woloszynski et al.
+//! 2015, reduced here to 1D). Options (seed 003, section on cavitation): `Reynolds`
+//! (Swift-Stieber: the same complementarity between p - p_c and the mass residual,
+//! no film history) and `HalfSommerfeld` (full Reynolds, negative gauge pressures
+//! dropped afterwards).
+//!
+//! # Discretisation
+//!
+//! Finite volumes on a uniform grid of `n` nodes over [-b/2, b/2]; boundary nodes
+//! carry the edge (gas) pressures. Poiseuille conductance at faces from the exact
+//! profile at the face and the mean of rho/eta of the two nodes; the Couette term
+//! uses the face gap with rho theta taken upwind (first order in theta only, so the
+//! full-film solution is second order); backward Euler in time. Everything is
+//! conservative: summed over the cells, the residuals telescope to
+//! inflow - outflow - change in stored mass, which is what the mass-balance
+//! diagnostic reports.
+//!
+//! # Load balance
+//!
+//! With a [`LoadTarget`], the minimum film h_m is an unknown too, through
+//! y = ln h_m (so it can never turn negative), and the extra equation is
+//! integral p dx + integral p_a(h) dx = W (per unit circumference, DESIGN item 8).
+//! The squeeze term d(rho theta h_T)/dt makes the balance implicit in h_m. The
+//! bordered tridiagonal system is solved with two solves on one factorisation.
+
+use super::flow_factors::{average_gap, dphi_s, dphi_x, phi_s, phi_x};
+use super::tridiag::Tridiag;
+use crate::lubricant::OilState;
+
+/// Cavitation treatment.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Cavitation {
+    /// Mass-conserving Jakobsson-Floberg-Olsson / Elrod-Adams (default).
+    Jfo,
+    /// Swift-Stieber (Reynolds) condition: p >= p_c with zero flux defect in the
+    /// full film; no memory of the film content.
+    Reynolds,
+    /// Full-Sommerfeld solution with pressures below p_c set to p_c afterwards.
+    HalfSommerfeld,
+}
+
+/// The fixed part of the problem: grid and profile.
+#[derive(Debug, Clone)]
+pub struct FilmGrid {
+    /// Node positions [m], x_0 = -b/2 ... x_{n-1} = +b/2.
+    pub x: Vec<f64>,
+    /// Grid spacing [m].
+    pub dx: f64,
+    /// Profile height at the nodes [m].
+    pub hs_node: Vec<f64>,
+    /// Profile height at the faces (midpoints) [m].
+    pub hs_face: Vec<f64>,
+}
+
+impl FilmGrid {
+    /// A uniform grid of `n >= 3` nodes over the face, with profile `hs(x)`.
+    pub fn new(n: usize, x_min: f64, x_max: f64, hs: impl Fn(f64) -> f64) -> Self {
+        let n = n.max(3);
+        let dx = (x_max - x_min) / (n - 1) as f64;
+        let x: Vec<f64> = (0..n).map(|i| x_min + dx * i as f64).collect();
+        let hs_node = x.iter().map(|&x| hs(x)).collect();
+        let hs_face = (0..n - 1).map(|i| hs(x_min + dx * (i as f64 + 0.5))).collect();
+        Self {
+            x,
+            dx,
+            hs_node,
+            hs_face,
+        }
+    }
+
+    /// Number of nodes.
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+
+    /// Always false (n >= 3).
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+
+    /// Trapezoid weight of node `i` [m].
+    #[inline]
+    pub fn weight(&self, i: usize) -> f64 {
+        if i == 0 || i + 1 == self.x.len() {
+            0.5 * self.dx
+        } else {
+            self.dx
+        }
+    }
+}
+
+/// Roughness seen by the flow factors.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FlowRoughness {
+    /// Composite rms roughness sigma [m].
+    pub sigma_m: f64,
+    /// Weight of the shear-flow term, Vr_liner - Vr_ring in [-1, 1] [-].
+    pub shear_flow_weight: f64,
+}
+
+/// Solver settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FilmSettings {
+    /// Cavitation treatment.
+    pub cavitation: Cavitation,
+    /// Newton iteration limit.
+    pub max_iterations: usize,
+    /// Convergence tolerance on the scaled residuals (mass, complementarity, load).
+    pub tolerance: f64,
+}
+
+impl Default for FilmSettings {
+    fn default() -> Self {
+        Self {
+            cavitation: Cavitation::Jfo,
+            max_iterations: 60,
+            tolerance: 1e-10,
+        }
+    }
+}
+
+/// Load that the film and the asperities must carry, per unit circumference.
+#[derive(Debug, Clone, Copy)]
+pub struct LoadTarget<A: Fn(f64) -> (f64, f64)> {
+    /// Applied radial load W = (p_e + p_back) b [N/m].
+    pub load_n_per_m: f64,
+    /// Asperity pressure p_a(h) and dp_a/dh [Pa, Pa/m] at local gap h [m].
+    pub asperity: A,
+    /// Allowed range of h_m [m]; a root outside it is reported as not converged.
+    pub h_min_m: f64,
+    /// Upper end of the allowed range of h_m [m].
+    pub h_max_m: f64,
+}
+
+/// The conditions of one time step.
+#[derive(Debug, Clone, Copy)]
+pub struct StepConditions<'a> {
+    /// Lubricant at the contact temperature.
+    pub oil: &'a OilState,
+    /// Liner velocity in the ring frame [m/s] (+x toward the head).
+    pub u: f64,
+    /// Time step [s]; `f64::INFINITY` for a steady solution.
+    pub dt: f64,
+    /// Pressure at x = -b/2 (below the ring) [Pa, absolute].
+    pub p_lower: f64,
+    /// Pressure at x = +b/2 (above the ring) [Pa, absolute].
+    pub p_upper: f64,
+    /// Cavitation pressure [Pa, absolute].
+    pub p_cav: f64,
+    /// Film fraction of the oil entering at the inlet edge (1 = flooded).
+    pub theta_inlet: f64,
+    /// Stored mass rho theta h_T of each node at the previous step [kg/m^2] (only
+    /// interior nodes are read); ignored when `dt` is infinite.
+    pub mass_prev: &'a [f64],
+}
+
+/// Unknowns of the film, carried from step to step as the warm start.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FilmState {
+    /// Pressure at the nodes [Pa, absolute].
+    pub p: Vec<f64>,
+    /// Film fraction at the nodes [-].
+    pub theta: Vec<f64>,
+    /// Minimum film h_m [m] (the gap at the barrel apex).
+    pub h_m: f64,
+}
+
+impl FilmState {
+    /// A flooded film at pressure `p0` with minimum film `h_m`.
+    pub fn flooded(n: usize, p0: f64, h_m: f64) -> Self {
+        Self {
+            p: vec![p0; n],
+            theta: vec![1.0; n],
+            h_m,
+        }
+    }
+}
+
+/// What the Newton iteration achieved.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SolveReport {
+    /// All residuals under the tolerance.
+    pub converged: bool,
+    /// Newton iterations taken.
+    pub iterations: usize,
+    /// Largest scaled mass (or Reynolds) residual.
+    pub mass_residual: f64,
+    /// Largest Fischer-Burmeister residual (JFO, Reynolds).
+    pub complementarity_residual: f64,
+    /// Scaled load-balance residual (0 without a load target).
+    pub load_residual: f64,
+    /// The linear system was singular (reported, never a panic).
+    pub singular: bool,
+}
+
+/// Integrated quantities of a converged film, per unit circumference.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FilmBalance {
+    /// Mass inflow minus outflow at the two edges [kg/(m s)].
+    pub net_inflow: f64,
+    /// Rate of change of the stored film [kg/(m s)].
+    pub storage_rate: f64,
+    /// |net_inflow - storage_rate| / max(|inflow|, |outflow|, |storage|).
+    pub relative_residual: f64,
+}
+
+/// Workspace of the film solver for one grid.
+#[derive(Debug, Clone)]
+pub struct FilmSolver {
+    grid: FilmGrid,
+    settings: FilmSettings,
+    rough: FlowRoughness,
+    // node quantities
+    h: Vec<f64>,
+    ht: Vec<f64>,
+    dht: Vec<f64>,
+    rho: Vec<f64>,
+    drho: Vec<f64>,
+    roe: Vec<f64>,
+    droe: Vec<f64>,
+    // face quantities
+    cp_face: Vec<f64>,
+    dcp_face: Vec<f64>,
+    g_face: Vec<f64>,
+    dg_face: Vec<f64>,
+    q: Vec<f64>,
+    // residuals and Newton pieces (interior index k = i - 1)
+    res: Vec<f64>,
+    fb: Vec<f64>,
+    jy: Vec<f64>,
+    coef_p: Vec<f64>,
+    off_p: Vec<f64>,
+    coef_t: Vec<f64>,
+    off_t: Vec<f64>,
+    tri: Tridiag,
+    rhs1: Vec<f64>,
+    rhs2: Vec<f64>,
+    trial_p: Vec<f64>,
+    trial_t: Vec<f64>,
+}
+
+/// Scales that make the residuals dimensionless.
+#[derive(Debug, Clone, Copy)]
+struct Scales {
+    r: f64,
+    /// Scale of the per-cell mass defect in the Reynolds complementarity: a cell's
+    /// defect in a cavitated zone is of order r dx / b.
+    rc: f64,
+    p: f64,
+    w: f64,
+}
+
+impl FilmSolver {
+    /// A solver for `grid` with the given settings and roughness.
+    pub fn new(grid: FilmGrid, settings: FilmSettings, rough: FlowRoughness) -> Self {
+        let n = grid.len();
+        let m = n - 2;
+        let z = |k| vec![0.0; k];
+        Self {
+            grid,
+            settings,
+            rough,
+            h: z(n),
+            ht: z(n),
+            dht: z(n),
+            rho: z(n),
+            drho: z(n),
+            roe: z(n),
+            droe: z(n),
+            cp_face: z(n - 1),
+            dcp_face: z(n - 1),
+            g_face: z(n - 1),
+            dg_face: z(n - 1),
+            q: z(n - 1),
+            res: z(m),
+            fb: z(m),
+            jy: z(m),
+            coef_p: z(m),
+            off_p: z(m),
+            coef_t: z(m),
+            off_t: z(m),
+            tri: Tridiag::new(m),
+            rhs1: z(m),
+            rhs2: z(m),
+            trial_p: z(n),
+            trial_t: z(n),
+        }
+    }
+
+    /// The grid.
+    pub fn grid(&self) -> &FilmGrid {
+        &self.grid
+    }
+
+    /// The settings.
+    pub fn settings(&self) -> &FilmSettings {
+        &self.settings
+    }
+
+    /// The roughness used by the flow factors.
+    pub fn roughness(&self) -> &FlowRoughness {
+        &self.rough
+    }
+
+    /// Set the boundary values of `state` for these conditions: edge pressures, and
+    /// the inlet film fraction on the edge the liner carries oil in from.
+    pub fn apply_boundaries(&self, c: &StepConditions, state: &mut FilmState) {
+        let n = self.grid.len();
+        state.p[0] = c.p_lower;
+        state.p[n - 1] = c.p_upper;
+        if c.u >= 0.0 {
+            state.theta[0] = c.theta_inlet;
+            state.theta[n - 1] = 1.0;
+        } else {
+            state.theta[0] = 1.0;
+            state.theta[n - 1] = c.theta_inlet;
+        }
+        if self.settings.cavitation != Cavitation::Jfo {
+            for t in state.theta[1..n - 1].iter_mut() {
+                *t = 1.0;
+            }
+        }
+    }
+
+    /// Evaluate node and face quantities, fluxes and mass residuals at `state`.
+    fn evaluate(&mut self, c: &StepConditions, state: &FilmState) {
+        let n = self.grid.len();
+        let sigma = self.rough.sigma_m;
+        let ws = self.rough.shear_flow_weight;
+        for i in 0..n {
+            let h = state.h_m + self.grid.hs_node[i];
+            self.h[i] = h;
+            let (ht, dht) = average_gap(h, sigma);
+            self.ht[i] = ht;
+            self.dht[i] = dht;
+            let p = state.p[i];
+            let rho = c.oil.density(p);
+            let drho = c.oil.ddensity_dp(p);
+            let (eta, deta) = c.oil.viscosity_and_derivative(p);
+            self.rho[i] = rho;
+            self.drho[i] = drho;
+            self.roe[i] = rho / eta;
+            self.droe[i] = (drho * eta - rho * deta) / (eta * eta);
+        }
+        for f in 0..n - 1 {
+            let h = state.h_m + self.grid.hs_face[f];
+            let hr = h / sigma;
+            let px = phi_x(hr);
+            self.cp_face[f] = px * h * h * h / 12.0;
+            self.dcp_face[f] = (dphi_x(hr) / sigma * h * h * h + 3.0 * px * h * h) / 12.0;
+            let (ht, dht) = average_gap(h, sigma);
+            self.g_face[f] = ht + ws * sigma * phi_s(hr);
+            self.dg_face[f] = dht + ws * dphi_s(hr);
+        }
+        let dx = self.grid.dx;
+        for f in 0..n - 1 {
+            let k = self.cp_face[f] * 0.5 * (self.roe[f] + self.roe[f + 1]);
+            let up = if c.u >= 0.0 { f } else { f + 1 };
+            self.q[f] = -k * (state.p[f + 1] - state.p[f]) / dx
+                + 0.5 * c.u * self.g_face[f] * self.rho[up] * state.theta[up];
+        }
+        let inv_dt = if c.dt.is_finite() { 1.0 / c.dt } else { 0.0 };
+        for i in 1..n - 1 {
+            let mass = self.rho[i] * state.theta[i] * self.ht[i];
+            self.res[i - 1] = self.q[i] - self.q[i - 1] + dx * inv_dt * (mass - c.mass_prev[i]);
+        }
+    }
+
+    fn scales<A: Fn(f64) -> (f64, f64)>(
+        &self,
+        c: &StepConditions,
+        state: &FilmState,
+        load: Option<&LoadTarget<A>>,
+    ) -> Scales {
+        let b = self.grid.x[self.grid.len() - 1] - self.grid.x[0];
+        let h_ref = state.h_m + self.rough.sigma_m;
+        let rho = c.oil.density_atm();
+        let inv_dt = if c.dt.is_finite() { 1.0 / c.dt } else { 0.0 };
+        let dp_edges = (c.p_upper - c.p_lower).abs();
+        let r = rho * h_ref * (0.5 * c.u.abs() + self.grid.dx * inv_dt)
+            + rho * h_ref.powi(3) * dp_edges / (12.0 * c.oil.eta_t * b)
+            + 1e-300;
+        let mut p = (c.p_upper - c.p_cav).abs().max((c.p_lower - c.p_cav).abs()).max(1e5);
+        let mut w = p * b;
+        if let Some(l) = load {
+            p = p.max(l.load_n_per_m / b);
+            w = w.max(l.load_n_per_m);
+        }
+        Scales {
+            r,
+            rc: r * self.grid.dx / b,
+            p,
+            w,
+        }
+    }
+
+    /// Load carried by the film (trapezoid of p, half-Sommerfeld truncated) and the
+    /// asperities [N/m], and d(asperity load)/d h_m.
+    fn loads<A: Fn(f64) -> (f64, f64)>(
+        &self,
+        c: &StepConditions,
+        state: &FilmState,
+        asperity: &A,
+    ) -> (f64, f64, f64) {
+        let n = self.grid.len();
+        let hs = self.settings.cavitation == Cavitation::HalfSommerfeld;
+        let mut wh = 0.0;
+        let mut wa = 0.0;
+        let mut dwa = 0.0;
+        for i in 0..n {
+            let w = self.grid.weight(i);
+            let p = if hs && i > 0 && i + 1 < n {
+                state.p[i].max(c.p_cav)
+            } else {
+                state.p[i]
+            };
+            wh += w * p;
+            let (pa, dpa) = asperity(state.h_m + self.grid.hs_node[i]);
+            wa += w * pa;
+            dwa += w * dpa;
+        }
+        (wh, wa, dwa)
+    }
+
+    /// Solve the film at these conditions. Without `load`, h_m stays as given in
+    /// `state`; with it, h_m is found from the load balance. `state` is the warm
+    /// start on entry and the solution on exit (also when not converged: the
+    /// report says so).
+    pub fn solve<A: Fn(f64) -> (f64, f64)>(
+        &mut self,
+        c: &StepConditions,
+        state: &mut FilmState,
+        load: Option<&LoadTarget<A>>,
+    ) -> SolveReport {
+        if self.settings.cavitation != Cavitation::Reynolds {
+            return self.newton(c, state, load, self.settings.max_iterations);
+        }
+        // The active-set iteration of the Reynolds condition moves the rupture front
+        // by about one node per iteration from a poor start. When the warm start is
+        // that poor, take the steady JFO film (the same rupture, found by a method
+        // that does not creep) as the start, then polish with the Reynolds condition.
+        let first = self.newton(c, state, load, 25);
+        if first.converged {
+            return first;
+        }
+        self.settings.cavitation = Cavitation::Jfo;
+        let steady = StepConditions {
+            dt: f64::INFINITY,
+            ..*c
+        };
+        for t in state.theta.iter_mut() {
+            *t = 1.0;
+        }
+        let pre = self.newton(&steady, state, load, self.settings.max_iterations);
+        self.settings.cavitation = Cavitation::Reynolds;
+        let mut rep = self.newton(c, state, load, self.settings.max_iterations);
+        rep.iterations += first.iterations + pre.iterations;
+        rep
+    }
+
+    fn newton<A: Fn(f64) -> (f64, f64)>(
+        &mut self,
+        c: &StepConditions,
+        state: &mut FilmState,
+        load: Option<&LoadTarget<A>>,
+        max_iterations: usize,
+    ) -> SolveReport {
+        let n = self.grid.len();
+        let m = n - 2;
+        let mode = self.settings.cavitation;
+        let tol = self.settings.tolerance;
+        let dx = self.grid.dx;
+        let inv_dt = if c.dt.is_finite() { 1.0 / c.dt } else { 0.0 };
+        self.apply_boundaries(c, state);
+        let mut report = SolveReport::default();
+        let mut merit_prev = f64::INFINITY;
+        let mut stalled = 0usize;
+        for iter in 0..=max_iterations {
+            let s = self.scales(c, state, load);
+            self.evaluate(c, state);
+            let (merit, max_r, max_fb, load_res) = self.merit(c, state, load, &s);
+            report.iterations = iter;
+            report.mass_residual = max_r;
+            report.complementarity_residual = max_fb;
+            report.load_residual = load_res.abs();
+            if std::env::var("RP_DEBUG").is_ok() { eprintln!("it {iter} merit {merit:e} r {max_r:e} fb {max_fb:e}"); }
+            if max_r <= tol && max_fb <= tol && load_res.abs() <= tol {
+                report.converged = true;
+                return report;
+            }
+            if iter == max_iterations {
+                break;
+            }
+            if merit >= merit_prev * 0.999 {
+                stalled += 1;
+                if stalled > 8 {
+                    break;
+                }
+            } else {
+                stalled = 0;
+            }
+            merit_prev = merit;
+
+            // ---- assemble the reduced (Schur) tridiagonal system ----
+            let u = c.u;
+            for k in 0..m {
+                let i = k + 1;
+                // Per-node elimination: dp = coef_p z + off_p, dtheta = coef_t z + off_t.
+                match mode {
+                    Cavitation::Jfo => {
+                        let a = (state.p[i] - c.p_cav) / s.p;
+                        let b = 1.0 - state.theta[i];
+                        let r = (a * a + b * b).sqrt();
+                        let (ga, gb) = if r > 1e-300 {
+                            (1.0 - a / r, 1.0 - b / r)
+                        } else {
+                            (1.0 - std::f64::consts::FRAC_1_SQRT_2, 1.0 - std::f64::consts::FRAC_1_SQRT_2)
+                        };
+                        let phi = a + b - r;
+                        // ga/s.p dp - gb dtheta = -phi
+                        let ap = ga / s.p;
+                        if gb >= ga {
+                            self.coef_p[k] = 1.0;
+                            self.off_p[k] = 0.0;
+                            self.coef_t[k] = ap / gb;
+                            self.off_t[k] = phi / gb;
+                        } else {
+                            self.coef_p[k] = gb / ap;
+                            self.off_p[k] = -phi / ap;
+                            self.coef_t[k] = 1.0;
+                            self.off_t[k] = 0.0;
+                        }
+                    }
+                    _ => {
+                        self.coef_p[k] = 1.0;
+                        self.off_p[k] = 0.0;
+                        self.coef_t[k] = 0.0;
+                        self.off_t[k] = 0.0;
+                    }
+                }
+            }
+            // Jacobian of the mass residual, row by row.
+            for k in 0..m {
+                let i = k + 1;
+                let fl = i - 1; // face on the left
+                let fr = i; // face on the right
+                let kl = self.cp_face[fl] * 0.5 * (self.roe[fl] + self.roe[fl + 1]);
+                let kr = self.cp_face[fr] * 0.5 * (self.roe[fr] + self.roe[fr + 1]);
+                let dpl = (state.p[i] - state.p[i - 1]) / dx;
+                let dpr = (state.p[i + 1] - state.p[i]) / dx;
+                let upl = if u >= 0.0 { i - 1 } else { i };
+                let upr = if u >= 0.0 { i } else { i + 1 };
+                let cl = 0.5 * u * self.g_face[fl];
+                let cr = 0.5 * u * self.g_face[fr];
+                // d q_l / d p_{i-1}, d p_i ; d q_r / d p_i, d p_{i+1}
+                let mut dql_dpm = kl / dx - self.cp_face[fl] * 0.5 * self.droe[i - 1] * dpl;
+                let mut dql_dpi = -kl / dx - self.cp_face[fl] * 0.5 * self.droe[i] * dpl;
+                let mut dqr_dpi = kr / dx - self.cp_face[fr] * 0.5 * self.droe[i] * dpr;
+                let mut dqr_dpp = -kr / dx - self.cp_face[fr] * 0.5 * self.droe[i + 1] * dpr;
+                if upl == i - 1 {
+                    dql_dpm += cl * self.drho[i - 1] * state.theta[i - 1];
+                } else {
+                    dql_dpi += cl * self.drho[i] * state.theta[i];
+                }
+                if upr == i {
+                    dqr_dpi += cr * self.drho[i] * state.theta[i];
+                } else {
+                    dqr_dpp += cr * self.drho[i + 1] * state.theta[i + 1];
+                }
+                let jp_m = -dql_dpm;
+                let jp_i = dqr_dpi - dql_dpi + dx * inv_dt * state.theta[i] * self.ht[i] * self.drho[i];
+                let jp_p = dqr_dpp;
+                // theta derivatives (only interior thetas are unknowns)
+                let mut jt_m = 0.0;
+                let mut jt_i = dx * inv_dt * self.rho[i] * self.ht[i];
+                let mut jt_p = 0.0;
+                if upl == i - 1 {
+                    jt_m -= cl * self.rho[i - 1];
+                } else {
+                    jt_i -= cl * self.rho[i];
+                }
+                if upr == i {
+                    jt_i += cr * self.rho[i];
+                } else {
+                    jt_p += cr * self.rho[i + 1];
+                }
+                // d R / d h_m
+                let thl = state.theta[upl] * self.rho[upl];
+                let thr = state.theta[upr] * self.rho[upr];
+                let dqr_dh = -self.dcp_face[fr] * 0.5 * (self.roe[fr] + self.roe[fr + 1]) * dpr
+                    + 0.5 * u * self.dg_face[fr] * thr;
+                let dql_dh = -self.dcp_face[fl] * 0.5 * (self.roe[fl] + self.roe[fl + 1]) * dpl
+                    + 0.5 * u * self.dg_face[fl] * thl;
+                let jh = dqr_dh - dql_dh + dx * inv_dt * self.rho[i] * state.theta[i] * self.dht[i];
+                let jy = jh * state.h_m;
+
+                let has_m = k > 0;
+                let has_p = k + 1 < m;
+                // Combine into the row of the reduced system.
+                let (mut lo, mut di, mut up_, mut rhs, jyr);
+                match mode {
+                    Cavitation::Jfo => {
+                        let inv = 1.0 / s.r;
+                        di = (jp_i * self.coef_p[k] + jt_i * self.coef_t[k]) * inv;
+                        rhs = -(self.res[k] + jp_i * self.off_p[k] + jt_i * self.off_t[k]) * inv;
+                        lo = 0.0;
+                        up_ = 0.0;
+                        if has_m {
+                            lo = (jp_m * self.coef_p[k - 1] + jt_m * self.coef_t[k - 1]) * inv;
+                            rhs -= (jp_m * self.off_p[k - 1] + jt_m * self.off_t[k - 1]) * inv;
+                        }
+                        if has_p {
+                            up_ = (jp_p * self.coef_p[k + 1] + jt_p * self.coef_t[k + 1]) * inv;
+                            rhs -= (jp_p * self.off_p[k + 1] + jt_p * self.off_t[k + 1]) * inv;
+                        }
+                        jyr = jy * inv;
+                    }
+                    Cavitation::Reynolds => {
+                        // Semismooth Newton on min(p - p_c, R) (primal-dual active
+                        // set): it moves the whole rupture front in one step where
+                        // the smoother Fischer-Burmeister form creeps node by node.
+                        let a = (state.p[i] - c.p_cav) / s.p;
+                        let b = self.res[k] / s.rc;
+                        if a <= b {
+                            di = 1.0 / s.p;
+                            lo = 0.0;
+                            up_ = 0.0;
+                            rhs = -a;
+                            jyr = 0.0;
+                        } else {
+                            let inv = 1.0 / s.rc;
+                            di = jp_i * inv;
+                            lo = if has_m { jp_m * inv } else { 0.0 };
+                            up_ = if has_p { jp_p * inv } else { 0.0 };
+                            rhs = -b;
+                            jyr = jy * inv;
+                        }
+                    }
+                    Cavitation::HalfSommerfeld => {
+                        let inv = 1.0 / s.r;
+                        di = jp_i * inv;
+                        lo = if has_m { jp_m * inv } else { 0.0 };
+                        up_ = if has_p { jp_p * inv } else { 0.0 };
+                        rhs = -self.res[k] * inv;
+                        jyr = jy * inv;
+                    }
+                }
+                if !di.is_finite() {
+                    di = 0.0;
+                }
+                if k > 0 {
+                    self.tri.lower[k - 1] = lo;
+                }
+                self.tri.diag[k] = di;
+                if k + 1 < m {
+                    self.tri.upper[k] = up_;
+                }
+                self.rhs1[k] = rhs;
+                self.jy[k] = jyr;
+            }
+            if self.tri.factor().is_err() {
+                report.singular = true;
+                break;
+            }
+            self.tri.solve(&mut self.rhs1);
+            let mut dy = 0.0;
+            if let Some(l) = load {
+                // Border: load row r . z + d dy = g.
+                self.rhs2.copy_from_slice(&self.jy);
+                self.tri.solve(&mut self.rhs2);
+                let (wh, wa, dwa) = self.loads(c, state, &l.asperity);
+                let g = -(wh + wa - l.load_n_per_m) / s.w;
+                let mut rz1 = 0.0;
+                let mut rz2 = 0.0;
+                let mut roff = 0.0;
+                let hs = mode == Cavitation::HalfSommerfeld;
+                for k in 0..m {
+                    let i = k + 1;
+                    let ind = if hs && state.p[i] < c.p_cav { 0.0 } else { 1.0 };
+                    let rk = self.grid.weight(i) * ind / s.w;
+                    rz1 += rk * self.coef_p[k] * self.rhs1[k];
+                    rz2 += rk * self.coef_p[k] * self.rhs2[k];
+                    roff += rk * self.off_p[k];
+                }
+                let d = dwa * state.h_m / s.w;
+                let denom = d - rz2;
+                dy = if denom != 0.0 {
+                    (g - roff - rz1) / denom
+                } else {
+                    0.0
+                };
+                // y = ln h_m: no more than a factor e^0.7 per iteration.
+                dy = dy.clamp(-0.7, 0.7);
+                for k in 0..m {
+                    self.rhs1[k] -= self.rhs2[k] * dy;
+                }
+            }
+            // ---- line search on the merit function ----
+            let mut alpha = 1.0;
+            let mut accepted = false;
+            let h0 = state.h_m;
+            self.trial_p.copy_from_slice(&state.p);
+            self.trial_t.copy_from_slice(&state.theta);
+            let mut trial = state.clone();
+            for _ in 0..12 {
+                for k in 0..m {
+                    let i = k + 1;
+                    trial.p[i] = self.trial_p[i] + alpha * (self.coef_p[k] * self.rhs1[k] + self.off_p[k]);
+                    if mode == Cavitation::Jfo {
+                        trial.theta[i] =
+                            self.trial_t[i] + alpha * (self.coef_t[k] * self.rhs1[k] + self.off_t[k]);
+                    }
+                }
+                trial.h_m = h0 * (alpha * dy).exp();
+                if let Some(l) = load {
+                    if !(trial.h_m >= l.h_min_m && trial.h_m <= l.h_max_m) {
+                        alpha *= 0.5;
+                        continue;
+                    }
+                }
+                let st = self.scales(c, &trial, load);
+                self.evaluate(c, &trial);
+                let (mt, _, _, _) = self.merit(c, &trial, load, &st);
+                if mt.is_finite()
+                    && (mt <= (1.0 - 1e-4 * alpha) * merit
+                        || (mode == Cavitation::Reynolds && alpha == 1.0 && iter < 8))
+                {
+                    accepted = true;
+                    break;
+                }
+                alpha *= 0.5;
+            }
+            if !accepted {
+                // Take the last (smallest) step if it is finite; the stall counter
+                // ends the iteration if this keeps happening.
+                let finite = trial.p.iter().all(|v| v.is_finite()) && trial.h_m.is_finite();
+                if !finite {
+                    break;
+                }
+            }
+            state.p.copy_from_slice(&trial.p);
+            state.theta.copy_from_slice(&trial.theta);
+            state.h_m = trial.h_m;
+        }
+        report
+    }
+
+    /// Merit (sum of squared scaled residuals) and the largest of each kind.
+    fn merit<A: Fn(f64) -> (f64, f64)>(
+        &mut self,
+        c: &StepConditions,
+        state: &FilmState,
+        load: Option<&LoadTarget<A>>,
+        s: &Scales,
+    ) -> (f64, f64, f64, f64) {
+        let n = self.grid.len();
+        let mode = self.settings.cavitation;
+        let mut merit = 0.0;
+        let mut max_r: f64 = 0.0;
+        let mut max_fb: f64 = 0.0;
+        for i in 1..n - 1 {
+            let k = i - 1;
+            let r = self.res[k] / s.r;
+            match mode {
+                Cavitation::Jfo => {
+                    let a = (state.p[i] - c.p_cav) / s.p;
+                    let b = 1.0 - state.theta[i];
+                    let phi = a + b - (a * a + b * b).sqrt();
+                    self.fb[k] = phi;
+                    merit += r * r + phi * phi;
+                    max_r = max_r.max(r.abs());
+                    max_fb = max_fb.max(phi.abs());
+                }
+                Cavitation::Reynolds => {
+                    let a = (state.p[i] - c.p_cav) / s.p;
+                    let r = self.res[k] / s.rc;
+                    let phi = a.min(r);
+                    self.fb[k] = phi;
+                    merit += phi * phi;
+                    max_fb = max_fb.max(phi.abs());
+                }
+                Cavitation::HalfSommerfeld => {
+                    merit += r * r;
+                    max_r = max_r.max(r.abs());
+                }
+            }
+        }
+        if mode == Cavitation::Reynolds {
+            // The mass residual only vanishes in the full film; the complementarity
+            // residual measures both.
+            max_r = max_fb;
+        }
+        let mut lr = 0.0;
+        if let Some(l) = load {
+            let (wh, wa, _) = self.loads(c, state, &l.asperity);
+            lr = (wh + wa - l.load_n_per_m) / s.w;
+            merit += lr * lr;
+        }
+        (merit, max_r, max_fb, lr)
+    }
+
+    /// Film pressure load W_h = integral p dx [N/m] at a solved state (truncated
+    /// at p_c for half-Sommerfeld).
+    pub fn film_load(&self, c: &StepConditions, state: &FilmState) -> f64 {
+        self.loads(c, state, &|_| (0.0, 0.0)).0
+    }
+
+    /// Mass flux at each face [kg/(m s)] and the film mass balance of a solved
+    /// state: inflow - outflow against the change of the stored film.
+    pub fn mass_balance(&mut self, c: &StepConditions, state: &FilmState) -> FilmBalance {
+        self.evaluate(c, state);
+        let n = self.grid.len();
+        let dx = self.grid.dx;
+        let inv_dt = if c.dt.is_finite() { 1.0 / c.dt } else { 0.0 };
+        let q_in = self.q[0];
+        let q_out = self.q[n - 2];
+        let mut storage = 0.0;
+        for i in 1..n - 1 {
+            storage += dx * inv_dt * (self.rho[i] * state.theta[i] * self.ht[i] - c.mass_prev[i]);
+        }
+        let net = q_in - q_out;
+        let scale = q_in.abs().max(q_out.abs()).max(storage.abs()).max(1e-300);
+        FilmBalance {
+            net_inflow: net,
+            storage_rate: storage,
+            relative_residual: (net - storage).abs() / scale,
+        }
+    }
+
+    /// Stored mass rho theta h_T at each node of a solved state [kg/m^2], the
+    /// `mass_prev` of the next step.
+    pub fn stored_mass(&self, c: &StepConditions, state: &FilmState, out: &mut [f64]) {
+        let sigma = self.rough.sigma_m;
+        for (i, o) in out.iter_mut().enumerate() {
+            let h = state.h_m + self.grid.hs_node[i];
+            let (ht, _) = average_gap(h, sigma);
+            *o = c.oil.density(state.p[i]) * state.theta[i] * ht;
+        }
+    }
+}

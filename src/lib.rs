@@ -1,0 +1,10 @@
+//! ringpack: the coupled solver of a piston top compression ring over a full engine
+//! cycle (see ARCHITECTURE.md for the map of the modules and the equations).
+//!
+//! The core is plain, synchronous numerical code in SI units: no I/O, no threads,
+//! no printing. The same input gives bit-identical output.
+
+pub mod contact;
+pub mod film;
+pub mod lubricant;
+pub mod ring;
