@@ -5,6 +5,12 @@
 //! no printing. The same input gives bit-identical output.
 
 pub mod contact;
+pub mod cycle;
+pub mod engine;
 pub mod film;
 pub mod lubricant;
+pub mod model;
+pub mod presets;
+pub mod report;
+pub mod request;
 pub mod ring;

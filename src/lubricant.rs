@@ -103,12 +103,19 @@ impl Lubricant {
             if v.is_finite() && v >= lo && v <= hi {
                 Ok(())
             } else {
-                Err(format!("{name} = {v} is outside the allowed range [{lo}, {hi}]"))
+                Err(format!(
+                    "{name} = {v} is outside the allowed range [{lo}, {hi}]"
+                ))
             }
         };
         check("alpha0_per_pa", self.alpha0_per_pa, 0.0, 1e-7)?;
         check("density_kg_m3", self.density_kg_m3, 500.0, 1500.0)?;
-        check("thermal_expansion_per_k", self.thermal_expansion_per_k, 0.0, 2e-3)?;
+        check(
+            "thermal_expansion_per_k",
+            self.thermal_expansion_per_k,
+            0.0,
+            2e-3,
+        )?;
         check("eyring_stress_pa", self.eyring_stress_pa, 1e4, 1e9)?;
         for t in [t_min_k, t_max_k] {
             let eta = self.viscosity_at(t);

@@ -97,13 +97,24 @@ fn inclined_slider_load_and_friction() {
     let k = 1.2;
     // u > 0: oil enters at x = -b/2, where the gap is h0 (1 + K).
     let hs = move |x: f64| k * h0 * (0.5 - x / B);
-    let w_exact = 6.0 * ETA * U * B * B / (k * k * h0 * h0) * ((1.0 + k).ln() - 2.0 * k / (2.0 + k));
+    let w_exact =
+        6.0 * ETA * U * B * B / (k * k * h0 * h0) * ((1.0 + k).ln() - 2.0 * k / (2.0 + k));
     let slope = -k * h0 / B;
     let f_exact = ETA * U * B / (k * h0) * (1.0 + k).ln() + 0.5 * slope * w_exact;
-    for cav in [Cavitation::Jfo, Cavitation::Reynolds, Cavitation::HalfSommerfeld] {
+    for cav in [
+        Cavitation::Jfo,
+        Cavitation::Reynolds,
+        Cavitation::HalfSommerfeld,
+    ] {
         let (w, f, _, st) = steady_solve(201, hs, h0, cav);
-        assert!((w / w_exact - 1.0).abs() < 5e-3, "{cav:?}: W {w} vs {w_exact}");
-        assert!((f / f_exact - 1.0).abs() < 5e-3, "{cav:?}: F {f} vs {f_exact}");
+        assert!(
+            (w / w_exact - 1.0).abs() < 5e-3,
+            "{cav:?}: W {w} vs {w_exact}"
+        );
+        assert!(
+            (f / f_exact - 1.0).abs() < 5e-3,
+            "{cav:?}: F {f} vs {f_exact}"
+        );
         // Nothing cavitates in a convergent wedge.
         assert!(st.theta.iter().all(|&t| (t - 1.0).abs() < 1e-9));
     }
@@ -184,7 +195,11 @@ fn parabolic_slider_against_swift_stieber_and_half_sommerfeld() {
         let first_cav = (1..x.len() - 1)
             .find(|&i| x[i] > 0.0 && st.p[i] - P_ATM < 1e-6 * (w_ss / B))
             .unwrap();
-        assert!((x[first_cav] - xc).abs() < 2.5 * solver.grid().dx, "{} vs {xc}", x[first_cav]);
+        assert!(
+            (x[first_cav] - xc).abs() < 2.5 * solver.grid().dx,
+            "{} vs {xc}",
+            x[first_cav]
+        );
     }
     // Half-Sommerfeld: full Sommerfeld pressure truncated at ambient.
     let hm = move |x: f64| hfun(x);
@@ -208,7 +223,10 @@ fn parabolic_slider_against_swift_stieber_and_half_sommerfeld() {
     assert!((w / w_hs - 1.0).abs() < 5e-3, "HS: W {w} vs {w_hs}");
     // Seed 003: half-Sommerfeld predicts a thinner film than the Reynolds condition,
     // i.e. it carries less at the same film.
-    assert!(w_hs < w_ss, "half-Sommerfeld carries less than Swift-Stieber");
+    assert!(
+        w_hs < w_ss,
+        "half-Sommerfeld carries less than Swift-Stieber"
+    );
 }
 
 #[test]

@@ -1,1 +1,89 @@
-fn main(){}
+//! The `ringpack` command line: `eval` runs one evaluation, `presets` lists the
+//! built-in engines. (The HTTP service `serve` follows in its own issue.)
+
+use clap::{Parser, Subcommand};
+use std::io::Read;
+use std::process::ExitCode;
+use std::time::Instant;
+
+#[derive(Parser)]
+#[command(
+    name = "ringpack",
+    version,
+    about = "Piston top-ring friction and sealing solver"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Evaluate one design: reads a JSON request from FILE (or standard input) and
+    /// prints the JSON response. `{}` evaluates the default preset.
+    Eval {
+        /// Request file; standard input when absent or `-`.
+        file: Option<String>,
+    },
+    /// Print the presets and their defaults as JSON.
+    Presets,
+}
+
+fn fail(code: u8, error: &serde_json::Value) -> ExitCode {
+    eprintln!(
+        "{}",
+        serde_json::to_string_pretty(error).unwrap_or_default()
+    );
+    ExitCode::from(code)
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let _ = e.print();
+            return ExitCode::from(2);
+        }
+    };
+    match cli.command {
+        Command::Presets => {
+            let v = serde_json::json!({ "presets": ringpack::presets::all() });
+            println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+            ExitCode::SUCCESS
+        }
+        Command::Eval { file } => {
+            let mut body = String::new();
+            let read = match file.as_deref() {
+                None | Some("-") => std::io::stdin().read_to_string(&mut body).map(|_| ()),
+                Some(path) => std::fs::read_to_string(path).map(|s| body = s),
+            };
+            if let Err(e) = read {
+                return fail(
+                    2,
+                    &serde_json::json!({"error": "unreadable_input", "message": e.to_string()}),
+                );
+            }
+            let t0 = Instant::now();
+            let clock = move || t0.elapsed().as_secs_f64() * 1e3;
+            match ringpack::report::evaluate(&body, &clock) {
+                Ok(resp) => {
+                    println!(
+                        "{}",
+                        serde_json::to_string_pretty(&resp).unwrap_or_default()
+                    );
+                    ExitCode::SUCCESS
+                }
+                Err(e) => fail(
+                    2,
+                    &serde_json::json!({
+                        "error": "invalid_input",
+                        "field": e.field,
+                        "value": e.value,
+                        "allowed": e.allowed,
+                        "message": e.message,
+                    }),
+                ),
+            }
+        }
+    }
+}

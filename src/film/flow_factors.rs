@@ -69,7 +69,8 @@ pub fn phi_f(h_ratio: f64) -> f64 {
     } else if h_ratio < 60.0 {
         35.0 / 32.0
             * z
-            * (w3 * ((z + 1.0) / (z - 1.0)).ln() + z / 15.0 * (66.0 + z * z * (30.0 * z * z - 80.0)))
+            * (w3 * ((z + 1.0) / (z - 1.0)).ln()
+                + z / 15.0 * (66.0 + z * z * (30.0 * z * z - 80.0)))
     } else {
         // The closed form cancels catastrophically for large z; its expansion is
         // 1 + 1/(9 z^2) + O(z^-4) (checked against 50-digit arithmetic: the error
@@ -129,7 +130,10 @@ mod tests {
     fn phi_f_is_continuous_and_smooth_at_its_joins() {
         let a = phi_f(3.0 - 1e-9);
         let b = phi_f(3.0 + 1e-9);
-        assert!((a - 7.0 / 6.0).abs() < 1e-6 && (b - 7.0 / 6.0).abs() < 1e-6, "{a} {b}");
+        assert!(
+            (a - 7.0 / 6.0).abs() < 1e-6 && (b - 7.0 / 6.0).abs() < 1e-6,
+            "{a} {b}"
+        );
         let c = phi_f(60.0 - 1e-9);
         let d = phi_f(60.0 + 1e-9);
         assert!((c - d).abs() < 1e-5, "{c} {d}");

@@ -107,8 +107,16 @@ pub fn friction(
         } else if i + 1 == n {
             (state.p[n - 1] - state.p[n - 2]) / grid.dx
         } else {
-            let pm = if hs { state.p[i - 1].max(c.p_cav) } else { state.p[i - 1] };
-            let pp = if hs { state.p[i + 1].max(c.p_cav) } else { state.p[i + 1] };
+            let pm = if hs {
+                state.p[i - 1].max(c.p_cav)
+            } else {
+                state.p[i - 1]
+            };
+            let pp = if hs {
+                state.p[i + 1].max(c.p_cav)
+            } else {
+                state.p[i + 1]
+            };
             (pp - pm) / (2.0 * grid.dx)
         };
         let eta = c.oil.viscosity(p);

@@ -8,8 +8,8 @@
 //!   (seed 000 eq 12).
 //! * [`tridiag`]: the banded linear algebra the Newton iteration needs.
 
-pub mod friction;
 pub mod flow_factors;
+pub mod friction;
 pub mod reynolds;
 pub mod tridiag;
 

@@ -78,7 +78,9 @@ impl FilmGrid {
         let dx = (x_max - x_min) / (n - 1) as f64;
         let x: Vec<f64> = (0..n).map(|i| x_min + dx * i as f64).collect();
         let hs_node = x.iter().map(|&x| hs(x)).collect();
-        let hs_face = (0..n - 1).map(|i| hs(x_min + dx * (i as f64 + 0.5))).collect();
+        let hs_face = (0..n - 1)
+            .map(|i| hs(x_min + dx * (i as f64 + 0.5)))
+            .collect();
         Self {
             x,
             dx,
@@ -399,7 +401,10 @@ impl FilmSolver {
         let r = rho * h_ref * (0.5 * c.u.abs() + self.grid.dx * inv_dt)
             + rho * h_ref.powi(3) * dp_edges / (12.0 * c.oil.eta_t * b)
             + 1e-300;
-        let mut p = (c.p_upper - c.p_cav).abs().max((c.p_lower - c.p_cav).abs()).max(1e5);
+        let mut p = (c.p_upper - c.p_cav)
+            .abs()
+            .max((c.p_lower - c.p_cav).abs())
+            .max(1e5);
         let mut w = p * b;
         if let Some(l) = load {
             p = p.max(l.load_n_per_m / b);
@@ -502,7 +507,6 @@ impl FilmSolver {
             report.mass_residual = max_r;
             report.complementarity_residual = max_fb;
             report.load_residual = load_res.abs();
-            if std::env::var("RP_DEBUG").is_ok() { eprintln!("it {iter} merit {merit:e} r {max_r:e} fb {max_fb:e}"); }
             if max_r <= tol && max_fb <= tol && load_res.abs() <= tol {
                 report.converged = true;
                 return report;
@@ -533,7 +537,10 @@ impl FilmSolver {
                         let (ga, gb) = if r > 1e-300 {
                             (1.0 - a / r, 1.0 - b / r)
                         } else {
-                            (1.0 - std::f64::consts::FRAC_1_SQRT_2, 1.0 - std::f64::consts::FRAC_1_SQRT_2)
+                            (
+                                1.0 - std::f64::consts::FRAC_1_SQRT_2,
+                                1.0 - std::f64::consts::FRAC_1_SQRT_2,
+                            )
                         };
                         let phi = a + b - r;
                         // ga/s.p dp - gb dtheta = -phi
@@ -587,7 +594,8 @@ impl FilmSolver {
                     dqr_dpp += cr * self.drho[i + 1] * state.theta[i + 1];
                 }
                 let jp_m = -dql_dpm;
-                let jp_i = dqr_dpi - dql_dpi + dx * inv_dt * state.theta[i] * self.ht[i] * self.drho[i];
+                let jp_i =
+                    dqr_dpi - dql_dpi + dx * inv_dt * state.theta[i] * self.ht[i] * self.drho[i];
                 let jp_p = dqr_dpp;
                 // theta derivatives (only interior thetas are unknowns)
                 let mut jt_m = 0.0;
@@ -724,10 +732,11 @@ impl FilmSolver {
             for _ in 0..12 {
                 for k in 0..m {
                     let i = k + 1;
-                    trial.p[i] = self.trial_p[i] + alpha * (self.coef_p[k] * self.rhs1[k] + self.off_p[k]);
+                    trial.p[i] =
+                        self.trial_p[i] + alpha * (self.coef_p[k] * self.rhs1[k] + self.off_p[k]);
                     if mode == Cavitation::Jfo {
-                        trial.theta[i] =
-                            self.trial_t[i] + alpha * (self.coef_t[k] * self.rhs1[k] + self.off_t[k]);
+                        trial.theta[i] = self.trial_t[i]
+                            + alpha * (self.coef_t[k] * self.rhs1[k] + self.off_t[k]);
                     }
                 }
                 trial.h_m = h0 * (alpha * dy).exp();

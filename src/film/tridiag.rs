@@ -133,7 +133,15 @@ mod tests {
         // Zero and tiny diagonals force interchanges.
         let l: Vec<f64> = (0..n - 1).map(|i| 1.0 + i as f64).collect();
         let d: Vec<f64> = (0..n)
-            .map(|i| if i + 1 == n { 3.0 } else if i % 2 == 0 { 0.0 } else { 1e-3 })
+            .map(|i| {
+                if i + 1 == n {
+                    3.0
+                } else if i % 2 == 0 {
+                    0.0
+                } else {
+                    1e-3
+                }
+            })
             .collect();
         let u: Vec<f64> = (0..n - 1).map(|i| 2.0 - 0.1 * i as f64).collect();
         let x: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7).sin() + 0.3).collect();

@@ -1,0 +1,174 @@
+//! The per-step solve of film and load balance (DESIGN item 8):
+//! (p_e + p_back) b = W_h(h_m) + W_a(h_m) per unit circumference, with the squeeze
+//! velocity implicit.
+//!
+//! Fast path: one Newton iteration on film and h_m together (see
+//! [`crate::film::reynolds`]). Safe path, when the fast path does not converge: a
+//! bracketed root search on ln h_m (the bracket is widened from the last film until
+//! the load residual changes sign, then Illinois regula falsi), each trial solving
+//! the film at fixed h_m. The load residual decreases monotonically with h_m (the
+//! film and the asperities both carry less as the gap opens, and opening faster
+//! lowers the squeeze pressure), so the bracket exists unless the load lies outside
+//! what any film in the allowed range carries; that step is then reported as not
+//! converged, never hidden.
+
+use crate::contact::GreenwoodTripp;
+use crate::film::{FilmSolver, FilmState, LoadTarget, StepConditions};
+
+/// What one step's solve achieved.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct StepOutcome {
+    /// Converged (film and load balance).
+    pub converged: bool,
+    /// Newton iterations, all attempts together.
+    pub iterations: usize,
+    /// The bracketed fallback ran.
+    pub used_fallback: bool,
+    /// Final load residual, relative to the applied load.
+    pub load_residual: f64,
+}
+
+/// Smallest and largest minimum film the search may visit, relative to sigma and
+/// absolute [m].
+const H_MIN_OVER_SIGMA: f64 = 1e-3;
+const H_MAX_M: f64 = 5e-4;
+
+/// Solve film and load balance at one step; `state` is the warm start and the
+/// result.
+pub fn solve_step(
+    solver: &mut FilmSolver,
+    c: &StepConditions,
+    state: &mut FilmState,
+    load_n_per_m: f64,
+    gt: &GreenwoodTripp,
+    sigma: f64,
+) -> StepOutcome {
+    let target = LoadTarget {
+        load_n_per_m,
+        asperity: |h: f64| gt.pressure(h),
+        h_min_m: H_MIN_OVER_SIGMA * sigma,
+        h_max_m: H_MAX_M,
+    };
+    let start = state.clone();
+    let rep = solver.solve(c, state, Some(&target));
+    if rep.converged {
+        return StepOutcome {
+            converged: true,
+            iterations: rep.iterations,
+            used_fallback: false,
+            load_residual: rep.load_residual,
+        };
+    }
+    *state = start;
+    let mut out = bracketed(solver, c, state, &target);
+    out.iterations += rep.iterations;
+    out.used_fallback = true;
+    out
+}
+
+fn bracketed<A: Fn(f64) -> (f64, f64)>(
+    solver: &mut FilmSolver,
+    c: &StepConditions,
+    state: &mut FilmState,
+    target: &LoadTarget<A>,
+) -> StepOutcome {
+    let mut iterations = 0usize;
+    let mut last_converged = true;
+    let w = target.load_n_per_m;
+    // Residual (W_h + W_a - W)/W at h_m = exp(y), solving the film at fixed h_m.
+    let mut eval = |y: f64, st: &mut FilmState| -> f64 {
+        st.h_m = y.exp();
+        let rep = solver.solve::<fn(f64) -> (f64, f64)>(c, st, None);
+        iterations += rep.iterations;
+        last_converged = rep.converged;
+        let wh = solver.film_load(c, st);
+        let n = solver.grid().len();
+        let mut wa = 0.0;
+        for i in 0..n {
+            wa += solver.grid().weight(i) * (target.asperity)(st.h_m + solver.grid().hs_node[i]).0;
+        }
+        (wh + wa - w) / w
+    };
+    let y_lo_lim = target.h_min_m.ln();
+    let y_hi_lim = target.h_max_m.ln();
+    let y0 = state.h_m.clamp(target.h_min_m, target.h_max_m).ln();
+    let mut st = state.clone();
+    let f0 = eval(y0, &mut st);
+    // Widen: f decreases with y; f > 0 means the film must open.
+    let (mut ya, mut fa, mut yb, mut fb) = (y0, f0, y0, f0);
+    let mut step = 0.25;
+    let mut found = f0 == 0.0;
+    while !found {
+        if fa > 0.0 {
+            if yb >= y_hi_lim {
+                break;
+            }
+            ya = yb;
+            fa = fb;
+            yb = (yb + step).min(y_hi_lim);
+            fb = eval(yb, &mut st);
+            found = fb <= 0.0;
+        } else {
+            if ya <= y_lo_lim {
+                break;
+            }
+            yb = ya;
+            fb = fa;
+            ya = (ya - step).max(y_lo_lim);
+            fa = eval(ya, &mut st);
+            found = fa >= 0.0;
+        }
+        step *= 2.0;
+    }
+    if !found {
+        // No film in the allowed range carries this load: report, do not hide.
+        let y = if fa > 0.0 { yb } else { ya };
+        let f = eval(y, &mut st);
+        *state = st;
+        return StepOutcome {
+            converged: false,
+            iterations,
+            used_fallback: true,
+            load_residual: f.abs(),
+        };
+    }
+    // Illinois regula falsi on [ya, yb], fa >= 0 >= fb.
+    let mut side = 0i32;
+    let mut y = y0;
+    let mut f = f0;
+    for _ in 0..100 {
+        if (yb - ya).abs() < 1e-12 || f.abs() < 1e-9 {
+            break;
+        }
+        y = (ya * fb - yb * fa) / (fb - fa);
+        if !(y > ya.min(yb) && y < ya.max(yb)) {
+            y = 0.5 * (ya + yb);
+        }
+        f = eval(y, &mut st);
+        if f > 0.0 {
+            ya = y;
+            fa = f;
+            if side == 1 {
+                fb *= 0.5;
+            }
+            side = 1;
+        } else {
+            yb = y;
+            fb = f;
+            if side == -1 {
+                fa *= 0.5;
+            }
+            side = -1;
+        }
+    }
+    if st.h_m != y.exp() {
+        f = eval(y, &mut st);
+    }
+    *state = st;
+    StepOutcome {
+        converged: last_converged && f.abs() < 1e-6,
+        iterations,
+        used_fallback: true,
+        load_residual: f.abs(),
+    }
+}

@@ -1,0 +1,277 @@
+//! The coupled time march over the engine cycle (seed 000, solution steps 1-7;
+//! DESIGN items 8, 9 and 14), axisymmetric (1D) fidelity.
+//!
+//! At every crank step: kinematics and the liner temperature at the ring's
+//! position give the sliding speed and the oil state; the gas rule gives the edge
+//! and back pressures; the film and the load balance
+//! (p_e + p_back) b = W_h + W_a are solved together, implicit in the squeeze
+//! (backward Euler) and in the film history (JFO); then friction, power and the
+//! film mass balance are recorded. Cycles repeat until the film trace and FMEP
+//! change by less than the periodicity tolerance.
+//!
+//! * [`load_balance`]: the per-step solve, with its bracketed fallback.
+//! * [`gas_rule`]: the pressures above, behind and below the ring.
+//! * [`summary`]: cycle integrals (friction work, FMEP, minimum film, shares).
+
+pub mod gas_rule;
+pub mod load_balance;
+pub mod summary;
+
+use crate::contact::{GreenwoodTripp, Roughness};
+use crate::film::friction::{friction, Asperities};
+use crate::film::{FilmGrid, FilmSettings, FilmSolver, FilmState, FlowRoughness, StepConditions};
+use crate::model::Case;
+use load_balance::{solve_step, StepOutcome};
+use std::f64::consts::PI;
+
+pub use summary::{CycleSummary, Diagnostics};
+
+/// Everything recorded at one crank step, whole-ring forces (SI).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct StepRecord {
+    /// Crank angle [deg].
+    pub crank_deg: f64,
+    /// Piston velocity [m/s], + toward the head.
+    pub piston_velocity: f64,
+    /// Minimum film h_m [m].
+    pub min_film_m: f64,
+    /// Total friction on the ring [N], + toward the head.
+    pub friction_n: f64,
+    /// Viscous part [N].
+    pub viscous_friction_n: f64,
+    /// Boundary part [N].
+    pub boundary_friction_n: f64,
+    /// Friction power |F V| [W].
+    pub friction_power_w: f64,
+    /// Cylinder pressure [Pa].
+    pub cylinder_pressure_pa: f64,
+    /// Pressure behind the ring [Pa].
+    pub back_pressure_pa: f64,
+    /// Pressure below the ring [Pa].
+    pub below_pressure_pa: f64,
+    /// Load carried by the film [N] (whole ring, absolute pressure).
+    pub film_load_n: f64,
+    /// Load carried by the asperities [N].
+    pub asperity_load_n: f64,
+    /// Largest asperity pressure [Pa].
+    pub max_asperity_pressure_pa: f64,
+    /// Largest film pressure [Pa].
+    pub max_film_pressure_pa: f64,
+    /// Liner (= contact) temperature [K].
+    pub liner_temperature_k: f64,
+    /// Oil viscosity at the contact temperature, atmospheric pressure [Pa s].
+    pub viscosity_pa_s: f64,
+    /// Film mass balance residual of this step (relative).
+    pub mass_balance_residual: f64,
+    /// Newton iterations of this step.
+    pub newton_iterations: usize,
+    /// The step converged.
+    pub converged: bool,
+    /// The bracketed fallback was used.
+    pub used_fallback: bool,
+    /// Scaled load-balance residual.
+    pub load_residual: f64,
+}
+
+/// Result of a full cycle computation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CycleResult {
+    /// The last (periodic) cycle, one record per crank step.
+    pub steps: Vec<StepRecord>,
+    /// Cycle integrals.
+    pub summary: CycleSummary,
+    /// Convergence and accuracy figures.
+    pub diagnostics: Diagnostics,
+}
+
+struct GtLaw<'a>(&'a GreenwoodTripp);
+
+impl Asperities for GtLaw<'_> {
+    fn pressure(&self, h: f64) -> f64 {
+        self.0.pressure(h).0
+    }
+    fn area_fraction(&self, h: f64) -> f64 {
+        self.0.area_fraction(h)
+    }
+}
+
+/// Run the coupled cycle of `case` to a periodic solution.
+pub fn run(case: &Case) -> CycleResult {
+    let geo = &case.geometry;
+    let set = &case.solver;
+    let cycle_deg = geo.strokes.cycle_deg();
+    let n_steps = ((cycle_deg / set.crank_step_deg).round() as usize).max(8);
+    let step_deg = cycle_deg / n_steps as f64;
+    let omega = case.speed_rpm * 2.0 * PI / 60.0;
+    let dt = step_deg.to_radians() / omega;
+    let b = case.profile.axial_height_m;
+    let bore = geo.bore_m;
+    let face_length = case.ring.face_length(bore);
+    let p_e = case.ring.elastic_pressure(bore);
+    let sigma = case.surfaces.sigma();
+    let gt = GreenwoodTripp::new(
+        Roughness {
+            sigma_m: sigma,
+            xi_kappa_sigma: case.surfaces.xi_kappa_sigma,
+            sigma_over_kappa: case.surfaces.sigma_over_kappa,
+        },
+        crate::contact::composite_modulus(
+            case.surfaces.ring_modulus_pa,
+            case.surfaces.ring_poisson,
+            case.surfaces.liner_modulus_pa,
+            case.surfaces.liner_poisson,
+        ),
+        set.asperity_model,
+    );
+    let profile = case.profile;
+    let grid = FilmGrid::new(set.axial_nodes, profile.x_min(), profile.x_max(), |x| {
+        profile.height(x)
+    });
+    let n = grid.len();
+    let rough = FlowRoughness {
+        sigma_m: sigma,
+        shear_flow_weight: case.surfaces.shear_flow_weight(),
+    };
+    let mut solver = FilmSolver::new(
+        grid,
+        FilmSettings {
+            cavitation: set.cavitation,
+            max_iterations: set.film_max_iterations,
+            tolerance: set.film_tolerance,
+        },
+        rough,
+    );
+    let stroke = geo.stroke_m();
+
+    let p0 = case.cylinder_pressure.at(0.0);
+    let mut state = FilmState::flooded(n, p0, 2.0 * sigma);
+    let mut mass_prev = vec![0.0; n];
+    let mut mass_next = vec![0.0; n];
+    {
+        let oil = case
+            .lubricant
+            .at_temperature(case.liner_temperature.at(0.0, stroke));
+        let c = StepConditions {
+            oil: &oil,
+            u: 0.0,
+            dt,
+            p_lower: p0,
+            p_upper: p0,
+            p_cav: set.cavitation_pressure_pa,
+            theta_inlet: 1.0,
+            mass_prev: &mass_prev,
+        };
+        solver.stored_mass(&c, &state, &mut mass_next);
+        mass_prev.copy_from_slice(&mass_next);
+    }
+
+    let mut steps = vec![StepRecord::default(); n_steps];
+    let mut prev_cycle: Option<(Vec<f64>, f64)> = None;
+    let mut periodicity_residual = f64::INFINITY;
+    let mut cycles = 0;
+    let mut periodic = false;
+    let mut total_iterations = 0usize;
+    let gt_law = GtLaw(&gt);
+    while cycles < set.max_cycles.max(1) {
+        cycles += 1;
+        for (k, rec) in steps.iter_mut().enumerate() {
+            let crank = step_deg * k as f64;
+            let s = geo.distance_from_tdc_m(crank);
+            let t_k = case.liner_temperature.at(s, stroke);
+            let oil = case.lubricant.at_temperature(t_k);
+            let vp = geo.piston_velocity(crank, omega);
+            let u = -vp;
+            let pr = gas_rule::pressures(&case.gas, &case.cylinder_pressure, crank);
+            let theta_inlet = match case.oil_supply_m {
+                None => 1.0,
+                Some(h_oil) => {
+                    // Lagged one step: the inlet gap of the previous step.
+                    let hs_in = if u >= 0.0 {
+                        solver.grid().hs_node[0]
+                    } else {
+                        solver.grid().hs_node[n - 1]
+                    };
+                    let h_in = crate::film::flow_factors::average_gap(state.h_m + hs_in, sigma).0;
+                    (h_oil / h_in).min(1.0)
+                }
+            };
+            let c = StepConditions {
+                oil: &oil,
+                u,
+                dt,
+                p_lower: pr.below_pa,
+                p_upper: pr.above_pa,
+                p_cav: set.cavitation_pressure_pa,
+                theta_inlet,
+                mass_prev: &mass_prev,
+            };
+            let load = (p_e + pr.back_pa) * b;
+            let out: StepOutcome = solve_step(&mut solver, &c, &mut state, load, &gt, sigma);
+            total_iterations += out.iterations;
+            let fr = friction(
+                solver.grid(),
+                &state,
+                &c,
+                solver.roughness(),
+                set.cavitation,
+                &gt_law,
+                case.surfaces.boundary_shear_coefficient,
+            );
+            let bal = solver.mass_balance(&c, &state);
+            solver.stored_mass(&c, &state, &mut mass_next);
+            mass_prev.copy_from_slice(&mass_next);
+            let f_total = (fr.viscous + fr.boundary) * face_length;
+            *rec = StepRecord {
+                crank_deg: crank,
+                piston_velocity: vp,
+                min_film_m: state.h_m,
+                friction_n: f_total,
+                viscous_friction_n: fr.viscous * face_length,
+                boundary_friction_n: fr.boundary * face_length,
+                friction_power_w: (f_total * vp).abs(),
+                cylinder_pressure_pa: case.cylinder_pressure.at(crank),
+                back_pressure_pa: pr.back_pa,
+                below_pressure_pa: pr.below_pa,
+                film_load_n: fr.film_load * face_length,
+                asperity_load_n: fr.asperity_load * face_length,
+                max_asperity_pressure_pa: fr.max_asperity_pressure,
+                max_film_pressure_pa: fr.max_film_pressure,
+                liner_temperature_k: t_k,
+                viscosity_pa_s: oil.eta_t,
+                mass_balance_residual: bal.relative_residual,
+                newton_iterations: out.iterations,
+                converged: out.converged,
+                used_fallback: out.used_fallback,
+                load_residual: out.load_residual,
+            };
+        }
+        let films: Vec<f64> = steps.iter().map(|r| r.min_film_m).collect();
+        let fmep = summary::friction_work(&steps, dt);
+        if let Some((prev_films, prev_fmep)) = &prev_cycle {
+            let mut r: f64 = ((fmep - prev_fmep) / fmep.abs().max(1e-300)).abs();
+            for (a, p) in films.iter().zip(prev_films) {
+                r = r.max(((a - p) / a).abs());
+            }
+            periodicity_residual = r;
+            if r <= set.periodic_tolerance {
+                periodic = true;
+                break;
+            }
+        }
+        prev_cycle = Some((films, fmep));
+    }
+    let summary = summary::summarise(&steps, dt, case, step_deg);
+    let diagnostics = summary::diagnose(
+        &steps,
+        cycles,
+        periodic,
+        periodicity_residual,
+        total_iterations,
+        step_deg,
+    );
+    CycleResult {
+        steps,
+        summary,
+        diagnostics,
+    }
+}

@@ -1,0 +1,145 @@
+//! Cycle integrals and diagnostics (DESIGN item 9).
+//!
+//! * Friction work per cycle W_f = sum |F V_p| dt over the periodic cycle (the
+//!   rectangle rule on a periodic integrand is the trapezoid rule) [J].
+//! * Mean friction power W_f / T_cycle [W].
+//! * FMEP = W_f / V_s, the ring's friction work per cycle over one cylinder's swept
+//!   volume [Pa].
+//! * Boundary share: boundary friction work over viscous plus boundary friction
+//!   work, each taken as sum |F_part V_p| dt.
+
+use super::StepRecord;
+use crate::model::Case;
+
+/// Cycle integrals (SI).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct CycleSummary {
+    /// Friction mean effective pressure [Pa].
+    pub fmep_pa: f64,
+    /// Mean friction power [W].
+    pub friction_power_w: f64,
+    /// Friction work per cycle [J].
+    pub friction_work_j: f64,
+    /// Smallest minimum film of the cycle [m] and where [deg].
+    pub min_film_m: f64,
+    /// Crank angle of the smallest film [deg].
+    pub min_film_crank_deg: f64,
+    /// Smallest film ratio h_m / sigma [-].
+    pub min_lambda: f64,
+    /// Largest asperity pressure [Pa].
+    pub max_asperity_pressure_pa: f64,
+    /// Boundary share of the friction work [-].
+    pub boundary_friction_share: f64,
+    /// Largest friction force magnitude [N] and where [deg].
+    pub peak_friction_n: f64,
+    /// Crank angle of the largest friction force [deg].
+    pub peak_friction_crank_deg: f64,
+    /// Mean of the minimum film at the mid-stroke crank angles (90, 270, 450, 630
+    /// for four strokes; 90 and 270 for two) [m].
+    pub mid_stroke_film_m: f64,
+    /// Largest film pressure [Pa].
+    pub max_film_pressure_pa: f64,
+}
+
+/// Convergence and accuracy figures of a cycle run.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Diagnostics {
+    /// Every step converged and the cycle is periodic.
+    pub converged: bool,
+    /// Cycles computed.
+    pub cycles: usize,
+    /// Relative change of the film trace and FMEP over the last cycle.
+    pub periodicity_residual: f64,
+    /// Crank step actually used [deg] (the cycle divided into whole steps).
+    pub crank_step_deg: f64,
+    /// Steps of the last cycle that did not converge.
+    pub failed_steps: usize,
+    /// Steps of the last cycle that needed the bracketed fallback.
+    pub fallback_steps: usize,
+    /// Largest film mass-balance residual of the last cycle (relative).
+    pub max_mass_balance_residual: f64,
+    /// Largest load-balance residual of the last cycle (relative).
+    pub max_load_residual: f64,
+    /// Newton iterations over all cycles.
+    pub newton_iterations: usize,
+    /// Mean Newton iterations per step over all cycles.
+    pub mean_newton_iterations_per_step: f64,
+}
+
+/// Friction work per cycle [J].
+pub fn friction_work(steps: &[StepRecord], dt: f64) -> f64 {
+    steps.iter().map(|r| r.friction_power_w).sum::<f64>() * dt
+}
+
+/// Cycle integrals of the periodic cycle.
+pub fn summarise(steps: &[StepRecord], dt: f64, case: &Case, step_deg: f64) -> CycleSummary {
+    let work = friction_work(steps, dt);
+    let period = dt * steps.len() as f64;
+    let sigma = case.surfaces.sigma();
+    let mut s = CycleSummary {
+        friction_work_j: work,
+        friction_power_w: work / period,
+        fmep_pa: work / case.geometry.swept_volume_m3(),
+        min_film_m: f64::INFINITY,
+        ..Default::default()
+    };
+    let mut wb = 0.0;
+    let mut wv = 0.0;
+    for r in steps {
+        if r.min_film_m < s.min_film_m {
+            s.min_film_m = r.min_film_m;
+            s.min_film_crank_deg = r.crank_deg;
+        }
+        if r.friction_n.abs() > s.peak_friction_n {
+            s.peak_friction_n = r.friction_n.abs();
+            s.peak_friction_crank_deg = r.crank_deg;
+        }
+        s.max_asperity_pressure_pa = s.max_asperity_pressure_pa.max(r.max_asperity_pressure_pa);
+        s.max_film_pressure_pa = s.max_film_pressure_pa.max(r.max_film_pressure_pa);
+        wb += (r.boundary_friction_n * r.piston_velocity).abs();
+        wv += (r.viscous_friction_n * r.piston_velocity).abs();
+    }
+    s.min_lambda = s.min_film_m / sigma;
+    s.boundary_friction_share = if wb + wv > 0.0 { wb / (wb + wv) } else { 0.0 };
+    let cycle = step_deg * steps.len() as f64;
+    let mids: Vec<f64> = if cycle > 400.0 {
+        vec![90.0, 270.0, 450.0, 630.0]
+    } else {
+        vec![90.0, 270.0]
+    };
+    let mut acc = 0.0;
+    for m in &mids {
+        let k = ((m / step_deg).round() as usize) % steps.len();
+        acc += steps[k].min_film_m;
+    }
+    s.mid_stroke_film_m = acc / mids.len() as f64;
+    s
+}
+
+/// Diagnostics of the periodic cycle.
+pub fn diagnose(
+    steps: &[StepRecord],
+    cycles: usize,
+    periodic: bool,
+    periodicity_residual: f64,
+    newton_iterations: usize,
+    step_deg: f64,
+) -> Diagnostics {
+    let failed = steps.iter().filter(|r| !r.converged).count();
+    Diagnostics {
+        converged: periodic && failed == 0,
+        cycles,
+        periodicity_residual,
+        crank_step_deg: step_deg,
+        failed_steps: failed,
+        fallback_steps: steps.iter().filter(|r| r.used_fallback).count(),
+        max_mass_balance_residual: steps
+            .iter()
+            .map(|r| r.mass_balance_residual)
+            .fold(0.0, f64::max),
+        max_load_residual: steps.iter().map(|r| r.load_residual).fold(0.0, f64::max),
+        newton_iterations,
+        mean_newton_iterations_per_step: newton_iterations as f64
+            / (cycles * steps.len()).max(1) as f64,
+    }
+}

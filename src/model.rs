@@ -1,0 +1,118 @@
+//! The assembled case the solver runs, in SI units: engine, operating point,
+//! lubricant, ring, surfaces, the gas-pressure rule and the solver settings.
+//!
+//! Built from a request by [`crate::request`] (which validates every field); the
+//! solver takes it as it is.
+
+use crate::contact::AsperityModel;
+use crate::engine::{Geometry, LinerTemperature, PressureTrace};
+use crate::film::Cavitation;
+use crate::lubricant::Lubricant;
+use crate::ring::{BarrelProfile, RingElastic};
+
+/// Surfaces of the ring-liner pair.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Surfaces {
+    /// rms roughness of the ring face [m].
+    pub sigma_ring_m: f64,
+    /// rms roughness of the liner [m].
+    pub sigma_liner_m: f64,
+    /// Roughness parameter xi kappa sigma [-] (seed 000 Table 1: 0.04).
+    pub xi_kappa_sigma: f64,
+    /// Asperity slope measure sigma / kappa [-] (seed 000 Table 1: 0.001).
+    pub sigma_over_kappa: f64,
+    /// Young's modulus and Poisson's ratio of the ring [Pa, -].
+    pub ring_modulus_pa: f64,
+    /// Poisson's ratio of the ring [-].
+    pub ring_poisson: f64,
+    /// Young's modulus of the liner [Pa].
+    pub liner_modulus_pa: f64,
+    /// Poisson's ratio of the liner [-].
+    pub liner_poisson: f64,
+    /// Coefficient of boundary shear strength zeta [-] (seed 000 Table 1: 0.17).
+    pub boundary_shear_coefficient: f64,
+}
+
+impl Surfaces {
+    /// Composite rms roughness sigma = sqrt(sigma_ring^2 + sigma_liner^2) [m]
+    /// (seed 001 eq 18).
+    pub fn sigma(&self) -> f64 {
+        self.sigma_ring_m.hypot(self.sigma_liner_m)
+    }
+
+    /// Weight of the Patir-Cheng shear-flow term, Vr_liner - Vr_ring [-], with the
+    /// liner the moving surface in the ring frame.
+    pub fn shear_flow_weight(&self) -> f64 {
+        let s2 = self.sigma().powi(2);
+        (self.sigma_liner_m.powi(2) - self.sigma_ring_m.powi(2)) / s2
+    }
+}
+
+/// The pressures around the ring, before the gas-flow model exists: the
+/// documented uncoupled rule of DESIGN item 12's predecessor.
+#[derive(Debug, Clone, PartialEq)]
+pub enum GasRule {
+    /// Above and behind the ring: cylinder pressure. Below: the crankcase pressure
+    /// plus `below_fraction` of the cylinder pressure's excess over it,
+    /// p_below = p_cc + f (p_cyl - p_cc), or the given trace.
+    Uncoupled {
+        /// Fraction f [-].
+        below_fraction: f64,
+        /// Crankcase pressure [Pa].
+        crankcase_pressure_pa: f64,
+        /// A measured or prescribed below-ring (second land) trace, instead of f.
+        below_trace: Option<PressureTrace>,
+    },
+}
+
+/// Numerical settings of the cycle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SolverSettings {
+    /// Crank step [deg].
+    pub crank_step_deg: f64,
+    /// Nodes across the ring face.
+    pub axial_nodes: usize,
+    /// Cavitation treatment.
+    pub cavitation: Cavitation,
+    /// Greenwood-Tripp integrals: exact or the seeds' fits.
+    pub asperity_model: AsperityModel,
+    /// Cavitation pressure [Pa, absolute] (seed 003: the cavitated film is at
+    /// atmospheric pressure).
+    pub cavitation_pressure_pa: f64,
+    /// Cycles allowed to reach a periodic solution.
+    pub max_cycles: usize,
+    /// Relative change of the film trace and of FMEP between two cycles below which
+    /// the solution counts as periodic.
+    pub periodic_tolerance: f64,
+    /// Newton tolerance of each film solve (scaled residuals).
+    pub film_tolerance: f64,
+    /// Newton iteration limit of each film solve.
+    pub film_max_iterations: usize,
+}
+
+/// One case: everything the cycle needs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Case {
+    /// Engine geometry.
+    pub geometry: Geometry,
+    /// Engine speed [rev/min].
+    pub speed_rpm: f64,
+    /// Cylinder pressure over the cycle (fired).
+    pub cylinder_pressure: PressureTrace,
+    /// Liner temperature along the stroke.
+    pub liner_temperature: LinerTemperature,
+    /// Lubricant.
+    pub lubricant: Lubricant,
+    /// Ring face.
+    pub profile: BarrelProfile,
+    /// Ring tension and section.
+    pub ring: RingElastic,
+    /// Surface pair.
+    pub surfaces: Surfaces,
+    /// Pressures around the ring.
+    pub gas: GasRule,
+    /// Oil film available on the liner ahead of the ring [m]; `None` = flooded.
+    pub oil_supply_m: Option<f64>,
+    /// Numerical settings.
+    pub solver: SolverSettings,
+}

@@ -1,0 +1,432 @@
+//! Built-in engines with their data from the seeds, in boundary (engineering) units.
+//!
+//! Every value says where it comes from. Where a seed shows a curve but gives no
+//! numbers (cylinder pressure, liner temperature), the preset carries a documented
+//! model (the single-zone Wiebe pressure model, a linear liner temperature) set to
+//! what the seed's text says; `notes` lists each such choice.
+
+use serde::Serialize;
+
+/// The single-zone combustion model's parameters (see [`crate::engine::SingleZone`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CombustionPreset {
+    /// Compression ratio [-].
+    pub compression_ratio: f64,
+    /// Intake (or scavenge) pressure [bar].
+    pub intake_pressure_bar: f64,
+    /// Exhaust back pressure [bar].
+    pub exhaust_pressure_bar: f64,
+    /// Peak fired pressure the heat release is calibrated to [bar].
+    pub peak_pressure_bar: f64,
+    /// Inlet closure [deg].
+    pub ivc_deg: f64,
+    /// Exhaust opening [deg].
+    pub evo_deg: f64,
+    /// Start of combustion [deg].
+    pub soc_deg: f64,
+    /// Burn duration [deg].
+    pub burn_duration_deg: f64,
+    /// Polytropic index of compression [-].
+    pub gamma_compression: f64,
+    /// Polytropic index of expansion [-].
+    pub gamma_expansion: f64,
+}
+
+/// The oil of a preset, as a request would name it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum OilPreset {
+    /// A named oil (`sae10w40`, `sae20w40`).
+    Named(&'static str),
+    /// Explicit properties.
+    Properties(OilProperties),
+}
+
+/// Explicit lubricant properties in boundary units (the request's `operating.oil`
+/// object). Either the three Vogel constants or the Roelands triple
+/// (viscosity, reference temperature, temperature-viscosity coefficient).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct OilProperties {
+    /// Vogel A [mPa s] (seed 001 Table 4 gives it in Pa s).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub vogel_a_mpa_s: Option<f64>,
+    /// Vogel B [deg C].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub vogel_b_c: Option<f64>,
+    /// Vogel C [deg C].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub vogel_c_c: Option<f64>,
+    /// Viscosity at the reference temperature [mPa s] (Roelands form).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub viscosity_mpa_s: Option<f64>,
+    /// Temperature-viscosity coefficient beta0 [1/K] (Roelands form).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub temperature_viscosity_per_k: Option<f64>,
+    /// Reference temperature of viscosity (Roelands) and density [deg C].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reference_temperature_c: Option<f64>,
+    /// Density at the reference temperature [kg/m^3].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub density_kg_m3: Option<f64>,
+    /// Pressure-viscosity coefficient alpha0 [1/GPa].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pressure_viscosity_per_gpa: Option<f64>,
+    /// Thermal expansion coefficient [1/K].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub thermal_expansion_per_k: Option<f64>,
+    /// Eyring stress tau0 [MPa].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub eyring_stress_mpa: Option<f64>,
+}
+
+/// The default design of a preset.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct DesignPreset {
+    /// Barrel (apex) offset [um], + toward the chamber.
+    pub barrel_offset_um: f64,
+    /// Axial height [mm].
+    pub axial_height_mm: f64,
+    /// Tangential tension [N].
+    pub tension_n: f64,
+    /// Hot end gap [mm].
+    pub end_gap_mm: f64,
+    /// Crown height of the barrel [um].
+    pub crown_height_um: f64,
+}
+
+/// The default operating point of a preset.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct OperatingPreset {
+    /// Engine speed [rpm].
+    pub speed_rpm: f64,
+    /// Oil.
+    pub oil: OilPreset,
+    /// Liner temperature at the ring's TDC and BDC positions [deg C] (linear along
+    /// the stroke).
+    pub liner_temperature_top_c: f64,
+    /// See `liner_temperature_top_c`.
+    pub liner_temperature_bottom_c: f64,
+    /// Uncoupled gas rule: below-ring pressure fraction [-].
+    pub below_ring_pressure_fraction: f64,
+    /// Crankcase pressure [bar].
+    pub crankcase_pressure_bar: f64,
+}
+
+/// Surfaces of the ring-liner pair.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SurfacePreset {
+    /// Ring face rms roughness [um].
+    pub ring_roughness_um: f64,
+    /// Liner rms roughness [um].
+    pub liner_roughness_um: f64,
+    /// xi kappa sigma [-].
+    pub xi_kappa_sigma: f64,
+    /// sigma / kappa [-].
+    pub sigma_over_kappa: f64,
+    /// Ring modulus [GPa].
+    pub ring_modulus_gpa: f64,
+    /// Ring Poisson's ratio [-].
+    pub ring_poisson: f64,
+    /// Liner modulus [GPa].
+    pub liner_modulus_gpa: f64,
+    /// Liner Poisson's ratio [-].
+    pub liner_poisson: f64,
+    /// Coefficient of boundary shear strength zeta [-].
+    pub boundary_shear_coefficient: f64,
+}
+
+/// One built-in engine.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Preset {
+    /// Name used in requests.
+    pub name: &'static str,
+    /// One line.
+    pub description: &'static str,
+    /// Seed and table the data come from.
+    pub source: &'static str,
+    /// Bore [mm].
+    pub bore_mm: f64,
+    /// Crank radius [mm].
+    pub crank_radius_mm: f64,
+    /// Connecting rod length [mm].
+    pub rod_length_mm: f64,
+    /// 4 or 2.
+    pub strokes: u8,
+    /// Ring radial thickness [mm].
+    pub ring_radial_thickness_mm: f64,
+    /// Ring material density [kg/m^3].
+    pub ring_density_kg_m3: f64,
+    /// Surfaces.
+    pub surfaces: SurfacePreset,
+    /// Cylinder pressure model.
+    pub combustion: CombustionPreset,
+    /// Default design.
+    pub design: DesignPreset,
+    /// Default operating point.
+    pub operating: OperatingPreset,
+    /// Every modelling choice the seeds do not fix.
+    pub notes: &'static [&'static str],
+}
+
+/// Seed 000 Table 1 lubricant ("SAE 10W40" of Turnbull et al.): 59.99 mPa s and
+/// 833.8 kg/m^3 at 40 C, beta0 = 0.04 1/K, alpha0 = 2e-8 1/Pa, expansion 6.5e-4 1/K.
+pub const TURNBULL_OIL: OilProperties = OilProperties {
+    vogel_a_mpa_s: None,
+    vogel_b_c: None,
+    vogel_c_c: None,
+    viscosity_mpa_s: Some(59.99),
+    temperature_viscosity_per_k: Some(0.04),
+    reference_temperature_c: Some(40.0),
+    density_kg_m3: Some(833.8),
+    pressure_viscosity_per_gpa: Some(20.0),
+    thermal_expansion_per_k: Some(6.5e-4),
+    eyring_stress_mpa: Some(2.0),
+};
+
+/// A marine cylinder oil (SAE 50 class): Vogel constants chosen so that the
+/// viscosity is 200 mPa s at 40 C and 18 mPa s at 100 C (typical of SAE 50
+/// cylinder oils; seed 002 names no oil data).
+pub const MARINE_SAE50_OIL: OilProperties = OilProperties {
+    vogel_a_mpa_s: Some(0.0573),
+    vogel_b_c: Some(1130.0),
+    vogel_c_c: Some(98.0),
+    viscosity_mpa_s: None,
+    temperature_viscosity_per_k: None,
+    reference_temperature_c: Some(40.0),
+    density_kg_m3: Some(900.0),
+    pressure_viscosity_per_gpa: Some(20.0),
+    thermal_expansion_per_k: Some(6.5e-4),
+    eyring_stress_mpa: Some(2.0),
+};
+
+/// Vogel constants of the named oils (seed 001 Table 4), A in mPa s.
+pub fn named_oil(name: &str) -> Option<OilProperties> {
+    let (a, b, c) = match name {
+        "sae10w40" => (0.132, 737.810, 77.700),
+        "sae20w40" => (0.093, 1146.250, 124.700),
+        _ => return None,
+    };
+    Some(OilProperties {
+        vogel_a_mpa_s: Some(a),
+        vogel_b_c: Some(b),
+        vogel_c_c: Some(c),
+        viscosity_mpa_s: None,
+        temperature_viscosity_per_k: None,
+        reference_temperature_c: Some(40.0),
+        // Seed 001 Table 3: 864 kg/m^3 for both oils.
+        density_kg_m3: Some(864.0),
+        // Not in seed 001: the seed 000 values for a mineral 10W40.
+        pressure_viscosity_per_gpa: Some(20.0),
+        thermal_expansion_per_k: Some(6.5e-4),
+        eyring_stress_mpa: Some(2.0),
+    })
+}
+
+/// Names of the named oils.
+pub const OIL_NAMES: &[&str] = &["sae10w40", "sae20w40"];
+
+/// All presets.
+pub fn all() -> Vec<Preset> {
+    vec![turnbull2021_si(), diesel_95x117(), wolff_marine_2s()]
+}
+
+/// Names of the presets.
+pub const PRESET_NAMES: &[&str] = &["turnbull2021-si", "diesel-95x117", "wolff-marine-2s"];
+
+/// The preset called `name`.
+pub fn find(name: &str) -> Option<Preset> {
+    all().into_iter().find(|p| p.name == name)
+}
+
+/// Seed 000: 4-cylinder 4-stroke SI engine, Table 1, 3000 rpm full load.
+pub fn turnbull2021_si() -> Preset {
+    Preset {
+        name: "turnbull2021-si",
+        description: "4-stroke SI engine of Turnbull et al. 2021, 3000 rpm, full load",
+        source: "seed 000 (Turnbull et al. 2021), Table 1",
+        bore_mm: 89.04,
+        crank_radius_mm: 39.75,
+        rod_length_mm: 138.1,
+        strokes: 4,
+        ring_radial_thickness_mm: 3.5,
+        ring_density_kg_m3: 7850.0,
+        surfaces: SurfacePreset {
+            ring_roughness_um: 0.12,
+            liner_roughness_um: 0.35,
+            xi_kappa_sigma: 0.04,
+            sigma_over_kappa: 0.001,
+            ring_modulus_gpa: 203.0,
+            ring_poisson: 0.3,
+            liner_modulus_gpa: 92.3,
+            liner_poisson: 0.211,
+            boundary_shear_coefficient: 0.17,
+        },
+        combustion: CombustionPreset {
+            compression_ratio: 10.5,
+            intake_pressure_bar: 1.0,
+            exhaust_pressure_bar: 1.1,
+            peak_pressure_bar: 65.0,
+            ivc_deg: 580.0,
+            evo_deg: 130.0,
+            soc_deg: 705.0,
+            burn_duration_deg: 50.0,
+            gamma_compression: 1.32,
+            gamma_expansion: 1.28,
+        },
+        design: DesignPreset {
+            barrel_offset_um: 0.0,
+            axial_height_mm: 1.15,
+            // From the free gap of Table 1 (10.5 mm) by the curved-beam relation of
+            // ring::elastic::tension_from_free_gap with a 0.3 mm closed gap.
+            tension_n: 11.5,
+            end_gap_mm: 0.3,
+            crown_height_um: 8.0,
+        },
+        operating: OperatingPreset {
+            speed_rpm: 3000.0,
+            oil: OilPreset::Properties(TURNBULL_OIL),
+            liner_temperature_top_c: 135.0,
+            liner_temperature_bottom_c: 95.0,
+            below_ring_pressure_fraction: 0.25,
+            crankcase_pressure_bar: 1.0,
+        },
+        notes: &[
+            "Geometry, materials, lubricant and roughness parameters: seed 000 Table 1.",
+            "Tension 11.5 N: the free gap of 10.5 mm closed to 0.3 mm in the bore (uniform-pressure curved beam, E = 203 GPa, 1.15 x 3.5 mm).",
+            "Cylinder pressure: seed 000 Fig. 4(a) gives a curve, not numbers; a single-zone Wiebe model calibrated to a 65 bar peak (typical naturally aspirated SI at full load), compression ratio 10.5 assumed.",
+            "Liner temperature: seed 000 Fig. 4(b) shows the top-to-bottom variation without numbers; linear 135 C at the ring's TDC to 95 C at BDC assumed.",
+            "Roughness: Table 1 gives xi kappa sigma and sigma/kappa but not sigma; 0.12 um (ring) and 0.35 um (plateau-honed liner) assumed, composite 0.37 um.",
+            "Crown height 8 um over the half-width and a symmetric barrel: not in the seed; a typical barrel for a 1.15 mm top ring.",
+            "Eyring stress 2 MPa: the value the seed's group uses; not in Table 1.",
+        ],
+    }
+}
+
+/// Seed 001: single-cylinder 4-stroke diesel, 95 x 117 mm, Tables 1-4.
+pub fn diesel_95x117() -> Preset {
+    Preset {
+        name: "diesel-95x117",
+        description: "4-stroke diesel, bore 95 mm, stroke 117 mm, full load (AVL Excite study)",
+        source: "seed 001, Tables 1-4",
+        bore_mm: 95.0,
+        crank_radius_mm: 58.5,
+        rod_length_mm: 200.0,
+        strokes: 4,
+        ring_radial_thickness_mm: 4.4,
+        ring_density_kg_m3: 7850.0,
+        surfaces: SurfacePreset {
+            // Table 2: r.m.s. roughness 0.2 um (taken as the composite, split
+            // evenly between ring and liner).
+            ring_roughness_um: 0.1414,
+            liner_roughness_um: 0.1414,
+            xi_kappa_sigma: 0.04,
+            sigma_over_kappa: 0.001,
+            ring_modulus_gpa: 90.0,
+            ring_poisson: 0.3,
+            liner_modulus_gpa: 90.0,
+            liner_poisson: 0.3,
+            boundary_shear_coefficient: 0.17,
+        },
+        combustion: CombustionPreset {
+            compression_ratio: 17.5,
+            intake_pressure_bar: 1.0,
+            exhaust_pressure_bar: 1.1,
+            peak_pressure_bar: 120.0,
+            ivc_deg: 570.0,
+            evo_deg: 130.0,
+            soc_deg: 715.0,
+            burn_duration_deg: 60.0,
+            gamma_compression: 1.35,
+            gamma_expansion: 1.30,
+        },
+        design: DesignPreset {
+            barrel_offset_um: 0.0,
+            axial_height_mm: 2.5,
+            tension_n: 30.0,
+            end_gap_mm: 0.35,
+            crown_height_um: 20.0,
+        },
+        operating: OperatingPreset {
+            speed_rpm: 4000.0,
+            oil: OilPreset::Named("sae20w40"),
+            liner_temperature_top_c: 180.0,
+            liner_temperature_bottom_c: 130.0,
+            below_ring_pressure_fraction: 0.2,
+            crankcase_pressure_bar: 1.0,
+        },
+        notes: &[
+            "Bore, stroke and speed range (800-7000 rpm): Table 1; liner and ring moduli and roughness: Table 2; Vogel constants: Table 4; density: Table 3.",
+            "Connecting rod 200 mm: not in the seed (rod/crank ratio 3.4 assumed).",
+            "Ring 2.5 x 4.4 mm (24.6 g in steel, below the 30.6 g top-ring mass of Table 2, which includes a keystone section we do not model); tension 30 N and crown 20 um assumed.",
+            "Cylinder pressure: seed 001 Fig. 4 gives curves without numbers; a single-zone Wiebe model at 120 bar peak, compression ratio 17.5, assumed.",
+            "Liner temperature: not given; linear 180 C (TDC) to 130 C (BDC) assumed, below the 200 C top-ring temperature of Table 2 (SAE 20W40 then has 5.2 mPa s at 160 C, as Table 3).",
+            "Default 4000 rpm with SAE 20W40: the case of seed 001 Figs. 10-11.",
+        ],
+    }
+}
+
+/// Seed 002: marine two-stroke crosshead engine, bore 580 mm, stroke 2416 mm.
+pub fn wolff_marine_2s() -> Preset {
+    Preset {
+        name: "wolff-marine-2s",
+        description: "marine 2-stroke crosshead engine, bore 580 mm, stroke 2416 mm, 105 rpm, 100 % load",
+        source: "seed 002 (Wolff), Tables 1-2",
+        bore_mm: 580.0,
+        crank_radius_mm: 1208.0,
+        rod_length_mm: 2900.0,
+        strokes: 2,
+        ring_radial_thickness_mm: 18.0,
+        ring_density_kg_m3: 7850.0,
+        surfaces: SurfacePreset {
+            // Seed 002: liner rms roughness 0.22 um; a chromium-ceramic coated ring
+            // face of 0.1 um assumed.
+            ring_roughness_um: 0.10,
+            liner_roughness_um: 0.22,
+            xi_kappa_sigma: 0.04,
+            sigma_over_kappa: 0.001,
+            ring_modulus_gpa: 150.0,
+            ring_poisson: 0.3,
+            liner_modulus_gpa: 120.0,
+            liner_poisson: 0.26,
+            boundary_shear_coefficient: 0.17,
+        },
+        combustion: CombustionPreset {
+            compression_ratio: 15.0,
+            // Table 2, 100 % load: scavenge air 3.85 bar, peak 156 bar (text).
+            intake_pressure_bar: 3.85,
+            exhaust_pressure_bar: 3.6,
+            peak_pressure_bar: 156.0,
+            ivc_deg: 250.0,
+            evo_deg: 110.0,
+            soc_deg: 358.0,
+            burn_duration_deg: 50.0,
+            gamma_compression: 1.35,
+            gamma_expansion: 1.30,
+        },
+        design: DesignPreset {
+            barrel_offset_um: 0.0,
+            axial_height_mm: 16.0,
+            tension_n: 700.0,
+            end_gap_mm: 3.0,
+            crown_height_um: 20.0,
+        },
+        operating: OperatingPreset {
+            speed_rpm: 105.0,
+            oil: OilPreset::Properties(MARINE_SAE50_OIL),
+            liner_temperature_top_c: 200.0,
+            liner_temperature_bottom_c: 100.0,
+            below_ring_pressure_fraction: 0.3,
+            crankcase_pressure_bar: 3.85,
+        },
+        notes: &[
+            "Bore, stroke, speed: Table 1. Load points (Table 2 and text): 25/50/75/100 % at 66/83/95/105 rpm, scavenge 1.36/2.14/2.99/3.85 bar, peak pressure 83/112/141/156 bar: set operating.speed_rpm, operating.intake_pressure_bar and operating.peak_pressure_bar.",
+            "Crank angle: 0 = TDC (seed 002 counts from BDC; its 180 deg is our 0).",
+            "Connecting rod 2900 mm, compression ratio 15 (effective, with late exhaust closure), port timing (closure 250, opening 110 deg): not in the seed; typical of long-stroke crosshead engines.",
+            "Below the piston is the scavenge space: the 'crankcase' pressure of the gas rule is the scavenge pressure.",
+            "Ring 16 x 18 mm, tension 700 N (elastic pressure 0.15 MPa), crown 20 um: not in the seed (Fig. 5 shows the asymmetric barrel without numbers).",
+            "Oil: an SAE 50 class cylinder oil (200 mPa s at 40 C, 18 mPa s at 100 C); the seed gives no oil data.",
+            "Liner temperature: linear 200 C (TDC) to 100 C (BDC) assumed.",
+        ],
+    }
+}

@@ -1,0 +1,182 @@
+//! The evaluation response in boundary units: summary, traces, diagnostics.
+//!
+//! Forces and powers are of the whole ring. `wall_ms` is filled in by the caller
+//! (the core does no timing, so its output stays bit-identical).
+
+use crate::cycle::CycleResult;
+use crate::request::{Resolved, ResolvedDesign};
+use serde::Serialize;
+
+/// Headline figures of the periodic cycle.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SummaryOut {
+    /// Ring friction work per cycle over one cylinder's swept volume [kPa].
+    pub fmep_kpa: f64,
+    /// Cycle-mean friction power [W].
+    pub friction_power_w: f64,
+    /// Friction work per cycle [J].
+    pub friction_work_j_per_cycle: f64,
+    /// Smallest minimum film [um].
+    pub min_film_um: f64,
+    /// Where [deg].
+    pub min_film_crank_deg: f64,
+    /// Smallest h_m / sigma [-].
+    pub min_lambda: f64,
+    /// Largest asperity pressure [MPa].
+    pub max_asperity_pressure_mpa: f64,
+    /// Boundary share of the friction work [-].
+    pub boundary_friction_share: f64,
+    /// Largest |friction| [N].
+    pub peak_friction_n: f64,
+    /// Where [deg].
+    pub peak_friction_crank_deg: f64,
+    /// Mean minimum film at the mid-strokes [um].
+    pub mid_stroke_film_um: f64,
+    /// Largest film pressure [bar].
+    pub max_film_pressure_bar: f64,
+}
+
+/// Traces over the cycle at the crank step.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TracesOut {
+    /// [deg]
+    pub crank_deg: Vec<f64>,
+    /// [um]
+    pub min_film_um: Vec<f64>,
+    /// Total friction on the ring, + toward the head [N].
+    pub friction_n: Vec<f64>,
+    /// [N]
+    pub viscous_friction_n: Vec<f64>,
+    /// [N]
+    pub boundary_friction_n: Vec<f64>,
+    /// [W]
+    pub friction_power_w: Vec<f64>,
+    /// [bar]
+    pub cylinder_pressure_bar: Vec<f64>,
+    /// [bar]
+    pub back_pressure_bar: Vec<f64>,
+    /// [bar]
+    pub below_ring_pressure_bar: Vec<f64>,
+    /// [N]
+    pub asperity_load_n: Vec<f64>,
+    /// [N]
+    pub film_load_n: Vec<f64>,
+    /// [C]
+    pub liner_temperature_c: Vec<f64>,
+    /// Piston velocity, + toward the head [m/s].
+    pub piston_velocity_m_per_s: Vec<f64>,
+}
+
+/// Convergence and accuracy.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct DiagnosticsOut {
+    /// All steps converged and the cycle is periodic.
+    pub converged: bool,
+    /// Cycles computed.
+    pub cycles: usize,
+    /// Relative change over the last cycle.
+    pub periodicity_residual: f64,
+    /// Wall time [ms].
+    pub wall_ms: f64,
+    /// Crank step used [deg].
+    pub crank_step_deg: f64,
+    /// Steps that did not converge (last cycle).
+    pub failed_steps: usize,
+    /// Steps that needed the bracketed fallback (last cycle).
+    pub fallback_steps: usize,
+    /// Largest relative film mass-balance residual (last cycle).
+    pub max_mass_balance_residual: f64,
+    /// Largest relative load-balance residual (last cycle).
+    pub max_load_residual: f64,
+    /// Newton iterations, all cycles.
+    pub newton_iterations: usize,
+    /// Mean per step.
+    pub mean_newton_iterations_per_step: f64,
+}
+
+/// The response.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct EvalResponse {
+    /// Preset used.
+    pub preset: &'static str,
+    /// Design used.
+    pub design: ResolvedDesign,
+    /// Headline figures.
+    pub summary: SummaryOut,
+    /// Traces (when asked for).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub traces: Option<TracesOut>,
+    /// Diagnostics.
+    pub diagnostics: DiagnosticsOut,
+}
+
+/// Build the response of a run.
+pub fn response(r: &Resolved, out: &CycleResult, wall_ms: f64) -> EvalResponse {
+    let s = &out.summary;
+    let d = &out.diagnostics;
+    let traces = r.include_traces.then(|| {
+        let st = &out.steps;
+        let col =
+            |f: &dyn Fn(&crate::cycle::StepRecord) -> f64| st.iter().map(f).collect::<Vec<_>>();
+        TracesOut {
+            crank_deg: col(&|x| x.crank_deg),
+            min_film_um: col(&|x| x.min_film_m * 1e6),
+            friction_n: col(&|x| x.friction_n),
+            viscous_friction_n: col(&|x| x.viscous_friction_n),
+            boundary_friction_n: col(&|x| x.boundary_friction_n),
+            friction_power_w: col(&|x| x.friction_power_w),
+            cylinder_pressure_bar: col(&|x| x.cylinder_pressure_pa * 1e-5),
+            back_pressure_bar: col(&|x| x.back_pressure_pa * 1e-5),
+            below_ring_pressure_bar: col(&|x| x.below_pressure_pa * 1e-5),
+            asperity_load_n: col(&|x| x.asperity_load_n),
+            film_load_n: col(&|x| x.film_load_n),
+            liner_temperature_c: col(&|x| x.liner_temperature_k - 273.15),
+            piston_velocity_m_per_s: col(&|x| x.piston_velocity),
+        }
+    });
+    EvalResponse {
+        preset: r.preset,
+        design: r.design,
+        summary: SummaryOut {
+            fmep_kpa: s.fmep_pa * 1e-3,
+            friction_power_w: s.friction_power_w,
+            friction_work_j_per_cycle: s.friction_work_j,
+            min_film_um: s.min_film_m * 1e6,
+            min_film_crank_deg: s.min_film_crank_deg,
+            min_lambda: s.min_lambda,
+            max_asperity_pressure_mpa: s.max_asperity_pressure_pa * 1e-6,
+            boundary_friction_share: s.boundary_friction_share,
+            peak_friction_n: s.peak_friction_n,
+            peak_friction_crank_deg: s.peak_friction_crank_deg,
+            mid_stroke_film_um: s.mid_stroke_film_m * 1e6,
+            max_film_pressure_bar: s.max_film_pressure_pa * 1e-5,
+        },
+        traces,
+        diagnostics: DiagnosticsOut {
+            converged: d.converged,
+            cycles: d.cycles,
+            periodicity_residual: d.periodicity_residual,
+            wall_ms,
+            crank_step_deg: d.crank_step_deg,
+            failed_steps: d.failed_steps,
+            fallback_steps: d.fallback_steps,
+            max_mass_balance_residual: d.max_mass_balance_residual,
+            max_load_residual: d.max_load_residual,
+            newton_iterations: d.newton_iterations,
+            mean_newton_iterations_per_step: d.mean_newton_iterations_per_step,
+        },
+    }
+}
+
+/// Parse, resolve, run and report: the whole evaluation of one request body.
+/// `clock` returns milliseconds (the caller's clock keeps the core free of it).
+pub fn evaluate(
+    body: &str,
+    clock: &dyn Fn() -> f64,
+) -> Result<EvalResponse, crate::request::InputError> {
+    let t0 = clock();
+    let req = crate::request::parse(body)?;
+    let r = crate::request::resolve(&req)?;
+    let out = crate::cycle::run(&r.case);
+    Ok(response(&r, &out, clock() - t0))
+}

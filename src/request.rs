@@ -1,0 +1,818 @@
+//! The evaluation request: parsing, defaults from the preset, validation, and the
+//! conversion from boundary units to the SI [`Case`].
+//!
+//! Every field is optional and defaults from the preset. Unknown fields are
+//! rejected. Every value is checked where it enters; an [`InputError`] names the
+//! field (as a JSON path), the value and the allowed range.
+
+use crate::contact::AsperityModel;
+use crate::engine::{Geometry, LinerTemperature, PressureTrace, SingleZone, Strokes};
+use crate::film::Cavitation;
+use crate::lubricant::{Lubricant, ViscosityTemperature};
+use crate::model::{Case, GasRule, SolverSettings, Surfaces};
+use crate::presets::{self, OilPreset, OilProperties, Preset};
+use crate::ring::{BarrelProfile, RingElastic};
+use serde::{Deserialize, Serialize};
+
+/// An input error: which field, what value, what is allowed.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct InputError {
+    /// JSON path of the field, e.g. `design.tension_n` (empty for the whole body).
+    pub field: String,
+    /// The offending value as given (JSON text), when there is one.
+    pub value: Option<String>,
+    /// The allowed range or set.
+    pub allowed: String,
+    /// A sentence for people.
+    pub message: String,
+}
+
+impl std::fmt::Display for InputError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}", self.message)
+    }
+}
+
+impl std::error::Error for InputError {}
+
+impl InputError {
+    fn range(field: &str, value: f64, lo: f64, hi: f64, unit: &str) -> Self {
+        InputError {
+            field: field.to_string(),
+            value: Some(fmt_num(value)),
+            allowed: format!("[{}, {}] {unit}", fmt_num(lo), fmt_num(hi)),
+            message: format!(
+                "{field} = {} is outside the allowed range [{}, {}] {unit}",
+                fmt_num(value),
+                fmt_num(lo),
+                fmt_num(hi)
+            ),
+        }
+    }
+
+    fn other(field: &str, value: Option<String>, allowed: &str, message: String) -> Self {
+        InputError {
+            field: field.to_string(),
+            value,
+            allowed: allowed.to_string(),
+            message,
+        }
+    }
+}
+
+fn fmt_num(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v}")
+    } else {
+        "non-finite".to_string()
+    }
+}
+
+fn check(field: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<f64, InputError> {
+    if v.is_finite() && v >= lo && v <= hi {
+        Ok(v)
+    } else {
+        Err(InputError::range(field, v, lo, hi, unit))
+    }
+}
+
+/// The ring design variables, boundary units.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DesignInput {
+    /// Barrel apex offset from the face centre [um], + toward the chamber.
+    pub barrel_offset_um: Option<f64>,
+    /// Axial height [mm].
+    pub axial_height_mm: Option<f64>,
+    /// Tangential tension [N].
+    pub tension_n: Option<f64>,
+    /// Hot end gap [mm].
+    pub end_gap_mm: Option<f64>,
+    /// Crown height [um].
+    pub crown_height_um: Option<f64>,
+}
+
+/// A pressure trace in boundary units.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TraceInput {
+    /// Crank angles [deg], ascending, within one cycle.
+    pub crank_deg: Vec<f64>,
+    /// Absolute pressures [bar].
+    pub pressure_bar: Vec<f64>,
+}
+
+/// Liner temperature: a number (uniform), `{top, bottom}` (linear along the stroke)
+/// or `{position_mm, temperature}` (a table against the ring's distance below its
+/// TDC position), all in deg C.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum LinerInput {
+    /// Uniform [deg C].
+    Uniform(f64),
+    /// Linear from the top (ring at TDC) to the bottom (ring at BDC) [deg C].
+    Linear(LinearLiner),
+    /// Table [mm, deg C].
+    Table(TableLiner),
+}
+
+/// Linear liner temperature [deg C].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LinearLiner {
+    /// At the ring's TDC position.
+    pub top: f64,
+    /// At the ring's BDC position.
+    pub bottom: f64,
+}
+
+/// Tabulated liner temperature.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TableLiner {
+    /// Ring distance below its TDC position [mm], ascending.
+    pub position_mm: Vec<f64>,
+    /// Temperature [deg C].
+    pub temperature: Vec<f64>,
+}
+
+/// Oil: a name or explicit properties.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum OilInput {
+    /// `sae10w40` or `sae20w40` (seed 001 Table 4).
+    Named(String),
+    /// Explicit properties; unset ones default from the preset's oil.
+    Properties(OilProperties),
+}
+
+/// The operating point, boundary units.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OperatingInput {
+    /// Engine speed [rpm].
+    pub speed_rpm: Option<f64>,
+    /// Lubricant.
+    pub oil: Option<OilInput>,
+    /// Liner temperature [deg C].
+    pub liner_temperature_c: Option<LinerInput>,
+    /// Measured cylinder pressure; replaces the built-in model.
+    pub pressure_trace: Option<TraceInput>,
+    /// Built-in model: peak fired pressure [bar].
+    pub peak_pressure_bar: Option<f64>,
+    /// Built-in model: intake (or scavenge) pressure [bar].
+    pub intake_pressure_bar: Option<f64>,
+    /// Oil film on the liner ahead of the ring [um]; absent = fully flooded.
+    pub oil_supply_um: Option<f64>,
+    /// Uncoupled gas rule: fraction of the cylinder pressure's excess over the
+    /// crankcase that acts below the ring [-].
+    pub below_ring_pressure_fraction: Option<f64>,
+    /// Crankcase pressure [bar].
+    pub crankcase_pressure_bar: Option<f64>,
+    /// A below-ring pressure trace instead of the fraction.
+    pub below_ring_pressure_trace: Option<TraceInput>,
+}
+
+/// Solver settings, boundary units.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SolverInput {
+    /// Crank step [deg].
+    pub crank_step_deg: Option<f64>,
+    /// Nodes across the ring face.
+    pub axial_nodes: Option<usize>,
+    /// `jfo` (default), `reynolds`, `half_sommerfeld`.
+    pub cavitation: Option<CavitationInput>,
+    /// `exact` (default), `polynomial`, `power_law`.
+    pub asperity_model: Option<AsperityInput>,
+    /// Cycles allowed to reach periodicity.
+    pub max_cycles: Option<usize>,
+    /// Periodicity tolerance (relative).
+    pub periodic_tolerance: Option<f64>,
+    /// Cavitation pressure [kPa, absolute].
+    pub cavitation_pressure_kpa: Option<f64>,
+}
+
+/// Cavitation option names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CavitationInput {
+    /// Mass-conserving JFO.
+    Jfo,
+    /// Swift-Stieber.
+    Reynolds,
+    /// Half-Sommerfeld.
+    HalfSommerfeld,
+}
+
+/// Asperity model names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AsperityInput {
+    /// Exact Greenwood-Tripp integrals.
+    Exact,
+    /// Seed 000 eq 11 and 13.
+    Polynomial,
+    /// Seed 001 eq 21.
+    PowerLaw,
+}
+
+/// One evaluation request (`ringpack eval`, `POST /v1/evaluations`).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EvalRequest {
+    /// Preset name (default `turnbull2021-si`).
+    pub preset: Option<String>,
+    /// Design; unset fields from the preset.
+    pub design: Option<DesignInput>,
+    /// Operating point; unset fields from the preset.
+    pub operating: Option<OperatingInput>,
+    /// Solver settings.
+    pub solver: Option<SolverInput>,
+    /// Return the traces over the cycle.
+    pub include_traces: Option<bool>,
+}
+
+/// Solver defaults (the figures of docs/validation.md's convergence table).
+pub const DEFAULT_CRANK_STEP_DEG: f64 = 1.0;
+/// Default nodes across the face.
+pub const DEFAULT_AXIAL_NODES: usize = 61;
+
+/// Parse a request body; the error names the JSON path of the bad field.
+pub fn parse(body: &str) -> Result<EvalRequest, InputError> {
+    let de = &mut serde_json::Deserializer::from_str(body);
+    match serde_path_to_error::deserialize::<_, EvalRequest>(de) {
+        Ok(r) => Ok(r),
+        Err(e) => {
+            let path = e.path().to_string();
+            let inner = e.into_inner();
+            let field = if path == "." { String::new() } else { path };
+            let msg = inner.to_string();
+            let allowed = if msg.contains("unknown field") {
+                "the fields listed in the message".to_string()
+            } else if inner.is_syntax() || inner.is_eof() {
+                "a JSON object".to_string()
+            } else {
+                "see openapi.yaml for the field's type".to_string()
+            };
+            Err(InputError::other(
+                &field,
+                None,
+                &allowed,
+                if field.is_empty() {
+                    format!("malformed request: {msg}")
+                } else {
+                    format!("{field}: {msg}")
+                },
+            ))
+        }
+    }
+}
+
+/// The design as resolved (request over preset), boundary units.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ResolvedDesign {
+    /// [um]
+    pub barrel_offset_um: f64,
+    /// [mm]
+    pub axial_height_mm: f64,
+    /// [N]
+    pub tension_n: f64,
+    /// [mm]
+    pub end_gap_mm: f64,
+    /// [um]
+    pub crown_height_um: f64,
+}
+
+/// A request resolved against its preset and converted to SI.
+#[derive(Debug, Clone)]
+pub struct Resolved {
+    /// The preset's name.
+    pub preset: &'static str,
+    /// The design used.
+    pub design: ResolvedDesign,
+    /// The solver case.
+    pub case: Case,
+    /// Whether traces were asked for.
+    pub include_traces: bool,
+}
+
+/// Resolve a parsed request against its preset, validate it and build the case.
+pub fn resolve(req: &EvalRequest) -> Result<Resolved, InputError> {
+    let name = req.preset.as_deref().unwrap_or("turnbull2021-si");
+    let preset = presets::find(name).ok_or_else(|| {
+        InputError::other(
+            "preset",
+            Some(format!("\"{name}\"")),
+            &presets::PRESET_NAMES.join(", "),
+            format!(
+                "preset = \"{name}\" is not a preset; allowed: {}",
+                presets::PRESET_NAMES.join(", ")
+            ),
+        )
+    })?;
+    let d = req.design.unwrap_or_default();
+    let op = req.operating.clone().unwrap_or_default();
+    let sv = req.solver.unwrap_or_default();
+
+    // ---- engine ----
+    let strokes = if preset.strokes == 2 {
+        Strokes::Two
+    } else {
+        Strokes::Four
+    };
+    let geometry = Geometry::new(
+        preset.bore_mm * 1e-3,
+        preset.crank_radius_mm * 1e-3,
+        preset.rod_length_mm * 1e-3,
+        preset.combustion.compression_ratio,
+        strokes,
+    )
+    .map_err(|e| InputError::other("preset", None, "", e.to_string()))?;
+    let cycle_deg = strokes.cycle_deg();
+    let bore = geometry.bore_m;
+
+    // ---- design ----
+    let b_mm = check(
+        "design.axial_height_mm",
+        d.axial_height_mm.unwrap_or(preset.design.axial_height_mm),
+        0.3,
+        30.0,
+        "mm",
+    )?;
+    let half_um = 0.45 * b_mm * 1e3;
+    let e_um = check(
+        "design.barrel_offset_um",
+        d.barrel_offset_um.unwrap_or(preset.design.barrel_offset_um),
+        -half_um,
+        half_um,
+        "um (the apex must stay within 90 % of the face)",
+    )?;
+    let tension = check(
+        "design.tension_n",
+        d.tension_n.unwrap_or(preset.design.tension_n),
+        0.5,
+        5000.0,
+        "N",
+    )?;
+    let gap_mm = check(
+        "design.end_gap_mm",
+        d.end_gap_mm.unwrap_or(preset.design.end_gap_mm),
+        0.01,
+        (0.05 * std::f64::consts::PI * preset.bore_mm).min(50.0),
+        "mm",
+    )?;
+    let crown_um = check(
+        "design.crown_height_um",
+        d.crown_height_um.unwrap_or(preset.design.crown_height_um),
+        0.5,
+        200.0,
+        "um",
+    )?;
+    let profile = BarrelProfile {
+        axial_height_m: b_mm * 1e-3,
+        crown_height_m: crown_um * 1e-6,
+        barrel_offset_m: e_um * 1e-6,
+    };
+    let surfaces_p = preset.surfaces;
+    let ring = RingElastic {
+        tension_n: tension,
+        axial_height_m: b_mm * 1e-3,
+        radial_thickness_m: preset.ring_radial_thickness_mm * 1e-3,
+        end_gap_m: gap_mm * 1e-3,
+        youngs_modulus_pa: surfaces_p.ring_modulus_gpa * 1e9,
+    };
+
+    // ---- operating ----
+    let speed = check(
+        "operating.speed_rpm",
+        op.speed_rpm.unwrap_or(preset.operating.speed_rpm),
+        10.0,
+        12000.0,
+        "rpm",
+    )?;
+    let lubricant = resolve_oil(&preset, op.oil.as_ref())?;
+    let liner_temperature = match &op.liner_temperature_c {
+        None => LinerTemperature::Linear {
+            top_k: preset.operating.liner_temperature_top_c + 273.15,
+            bottom_k: preset.operating.liner_temperature_bottom_c + 273.15,
+        },
+        Some(LinerInput::Uniform(t)) => LinerTemperature::Uniform {
+            t_k: check("operating.liner_temperature_c", *t, -40.0, 400.0, "C")? + 273.15,
+        },
+        Some(LinerInput::Linear(l)) => LinerTemperature::Linear {
+            top_k: check(
+                "operating.liner_temperature_c.top",
+                l.top,
+                -40.0,
+                400.0,
+                "C",
+            )? + 273.15,
+            bottom_k: check(
+                "operating.liner_temperature_c.bottom",
+                l.bottom,
+                -40.0,
+                400.0,
+                "C",
+            )? + 273.15,
+        },
+        Some(LinerInput::Table(t)) => {
+            if t.position_mm.len() != t.temperature.len() || t.position_mm.len() < 2 {
+                return Err(InputError::other(
+                    "operating.liner_temperature_c",
+                    None,
+                    "position_mm and temperature of equal length >= 2",
+                    format!(
+                        "operating.liner_temperature_c: position_mm has {} entries and temperature {}; they must be equal and at least 2",
+                        t.position_mm.len(),
+                        t.temperature.len()
+                    ),
+                ));
+            }
+            for (i, v) in t.temperature.iter().enumerate() {
+                check(
+                    &format!("operating.liner_temperature_c.temperature[{i}]"),
+                    *v,
+                    -40.0,
+                    400.0,
+                    "C",
+                )?;
+            }
+            let stroke_mm = geometry.stroke_m() * 1e3;
+            for (i, v) in t.position_mm.iter().enumerate() {
+                check(
+                    &format!("operating.liner_temperature_c.position_mm[{i}]"),
+                    *v,
+                    0.0,
+                    stroke_mm,
+                    "mm",
+                )?;
+                if i > 0 && *v <= t.position_mm[i - 1] {
+                    return Err(InputError::other(
+                        &format!("operating.liner_temperature_c.position_mm[{i}]"),
+                        Some(fmt_num(*v)),
+                        "strictly ascending",
+                        format!("operating.liner_temperature_c.position_mm[{i}] = {v} is not above the previous entry; positions must ascend"),
+                    ));
+                }
+            }
+            LinerTemperature::Table {
+                distance_from_tdc_m: t.position_mm.iter().map(|v| v * 1e-3).collect(),
+                t_k: t.temperature.iter().map(|v| v + 273.15).collect(),
+            }
+        }
+    };
+    liner_temperature
+        .validate()
+        .map_err(|e| InputError::other("operating.liner_temperature_c", None, "", e.to_string()))?;
+    // The oil must be physical over the liner's temperatures.
+    let (t_lo, t_hi) = match &liner_temperature {
+        LinerTemperature::Uniform { t_k } => (*t_k, *t_k),
+        LinerTemperature::Linear { top_k, bottom_k } => {
+            (top_k.min(*bottom_k), top_k.max(*bottom_k))
+        }
+        LinerTemperature::Table { t_k, .. } => (
+            t_k.iter().cloned().fold(f64::INFINITY, f64::min),
+            t_k.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
+        ),
+    };
+    lubricant
+        .validate(t_lo, t_hi)
+        .map_err(|m| InputError::other("operating.oil", None, "physical oil properties", m))?;
+
+    let cylinder_pressure = match &op.pressure_trace {
+        Some(t) => trace("operating.pressure_trace", t, cycle_deg)?,
+        None => {
+            let c = preset.combustion;
+            let peak = check(
+                "operating.peak_pressure_bar",
+                op.peak_pressure_bar.unwrap_or(c.peak_pressure_bar),
+                2.0,
+                400.0,
+                "bar",
+            )?;
+            let intake = check(
+                "operating.intake_pressure_bar",
+                op.intake_pressure_bar.unwrap_or(c.intake_pressure_bar),
+                0.2,
+                10.0,
+                "bar",
+            )?;
+            let sz = SingleZone {
+                intake_pressure_pa: intake * 1e5,
+                exhaust_pressure_pa: c.exhaust_pressure_bar.max(intake * 0.9) * 1e5,
+                intake_temperature_k: 320.0,
+                gamma_compression: c.gamma_compression,
+                gamma_expansion: c.gamma_expansion,
+                ivc_deg: c.ivc_deg,
+                evo_deg: c.evo_deg,
+                soc_deg: c.soc_deg,
+                burn_duration_deg: c.burn_duration_deg,
+                wiebe_a: 5.0,
+                wiebe_m: 2.0,
+                peak_pressure_pa: peak * 1e5,
+            };
+            sz.generate(&geometry, 0.5)
+                .map_err(|e| {
+                    InputError::other(
+                        "operating.peak_pressure_bar",
+                        Some(fmt_num(peak)),
+                        "above the motored peak",
+                        e.to_string(),
+                    )
+                })?
+                .fired
+        }
+    };
+    let oil_supply_m = match op.oil_supply_um {
+        None => None,
+        Some(v) => Some(check("operating.oil_supply_um", v, 0.01, 1000.0, "um")? * 1e-6),
+    };
+    let crankcase = check(
+        "operating.crankcase_pressure_bar",
+        op.crankcase_pressure_bar
+            .unwrap_or(preset.operating.crankcase_pressure_bar),
+        0.3,
+        10.0,
+        "bar",
+    )?;
+    let fraction = check(
+        "operating.below_ring_pressure_fraction",
+        op.below_ring_pressure_fraction
+            .unwrap_or(preset.operating.below_ring_pressure_fraction),
+        0.0,
+        1.0,
+        "",
+    )?;
+    let below_trace = match &op.below_ring_pressure_trace {
+        Some(t) => Some(trace("operating.below_ring_pressure_trace", t, cycle_deg)?),
+        None => None,
+    };
+
+    // ---- solver ----
+    let step = check(
+        "solver.crank_step_deg",
+        sv.crank_step_deg.unwrap_or(DEFAULT_CRANK_STEP_DEG),
+        0.05,
+        5.0,
+        "deg",
+    )?;
+    let nodes = sv.axial_nodes.unwrap_or(DEFAULT_AXIAL_NODES);
+    check("solver.axial_nodes", nodes as f64, 11.0, 2001.0, "")?;
+    let max_cycles = sv.max_cycles.unwrap_or(8);
+    check("solver.max_cycles", max_cycles as f64, 1.0, 50.0, "")?;
+    let ptol = check(
+        "solver.periodic_tolerance",
+        sv.periodic_tolerance.unwrap_or(1e-4),
+        1e-9,
+        0.1,
+        "",
+    )?;
+    let p_cav = check(
+        "solver.cavitation_pressure_kpa",
+        sv.cavitation_pressure_kpa.unwrap_or(101.325),
+        0.0,
+        500.0,
+        "kPa",
+    )? * 1e3;
+    let solver = SolverSettings {
+        crank_step_deg: step,
+        axial_nodes: nodes,
+        cavitation: match sv.cavitation.unwrap_or(CavitationInput::Jfo) {
+            CavitationInput::Jfo => Cavitation::Jfo,
+            CavitationInput::Reynolds => Cavitation::Reynolds,
+            CavitationInput::HalfSommerfeld => Cavitation::HalfSommerfeld,
+        },
+        asperity_model: match sv.asperity_model.unwrap_or(AsperityInput::Exact) {
+            AsperityInput::Exact => AsperityModel::Exact,
+            AsperityInput::Polynomial => AsperityModel::Polynomial,
+            AsperityInput::PowerLaw => AsperityModel::PowerLaw,
+        },
+        cavitation_pressure_pa: p_cav,
+        max_cycles,
+        periodic_tolerance: ptol,
+        film_tolerance: 1e-11,
+        film_max_iterations: 60,
+    };
+    let surfaces = Surfaces {
+        sigma_ring_m: surfaces_p.ring_roughness_um * 1e-6,
+        sigma_liner_m: surfaces_p.liner_roughness_um * 1e-6,
+        xi_kappa_sigma: surfaces_p.xi_kappa_sigma,
+        sigma_over_kappa: surfaces_p.sigma_over_kappa,
+        ring_modulus_pa: surfaces_p.ring_modulus_gpa * 1e9,
+        ring_poisson: surfaces_p.ring_poisson,
+        liner_modulus_pa: surfaces_p.liner_modulus_gpa * 1e9,
+        liner_poisson: surfaces_p.liner_poisson,
+        boundary_shear_coefficient: surfaces_p.boundary_shear_coefficient,
+    };
+    let _ = bore;
+    Ok(Resolved {
+        preset: preset.name,
+        design: ResolvedDesign {
+            barrel_offset_um: e_um,
+            axial_height_mm: b_mm,
+            tension_n: tension,
+            end_gap_mm: gap_mm,
+            crown_height_um: crown_um,
+        },
+        case: Case {
+            geometry,
+            speed_rpm: speed,
+            cylinder_pressure,
+            liner_temperature,
+            lubricant,
+            profile,
+            ring,
+            surfaces,
+            gas: GasRule::Uncoupled {
+                below_fraction: fraction,
+                crankcase_pressure_pa: crankcase * 1e5,
+                below_trace,
+            },
+            oil_supply_m,
+            solver,
+        },
+        include_traces: req.include_traces.unwrap_or(false),
+    })
+}
+
+fn trace(field: &str, t: &TraceInput, cycle_deg: f64) -> Result<PressureTrace, InputError> {
+    if t.crank_deg.len() != t.pressure_bar.len()
+        || t.crank_deg.len() < 3
+        || t.crank_deg.len() > 100_000
+    {
+        return Err(InputError::other(
+            field,
+            None,
+            "crank_deg and pressure_bar of equal length, 3 to 100000 points",
+            format!(
+                "{field}: crank_deg has {} points and pressure_bar {}; they must be equal, 3 to 100000",
+                t.crank_deg.len(),
+                t.pressure_bar.len()
+            ),
+        ));
+    }
+    for (i, p) in t.pressure_bar.iter().enumerate() {
+        check(
+            &format!("{field}.pressure_bar[{i}]"),
+            *p,
+            0.05,
+            500.0,
+            "bar",
+        )?;
+    }
+    for (i, c) in t.crank_deg.iter().enumerate() {
+        check(
+            &format!("{field}.crank_deg[{i}]"),
+            *c,
+            0.0,
+            cycle_deg,
+            "deg",
+        )?;
+        if i > 0 && *c <= t.crank_deg[i - 1] {
+            return Err(InputError::other(
+                &format!("{field}.crank_deg[{i}]"),
+                Some(fmt_num(*c)),
+                "strictly ascending",
+                format!("{field}.crank_deg[{i}] = {c} is not above the previous angle; angles must ascend"),
+            ));
+        }
+    }
+    PressureTrace::new(
+        t.crank_deg.clone(),
+        t.pressure_bar.iter().map(|p| p * 1e5).collect(),
+        cycle_deg,
+    )
+    .map_err(|e| {
+        InputError::other(
+            field,
+            None,
+            &format!("one cycle of {cycle_deg} deg"),
+            format!("{field}: {e}"),
+        )
+    })
+}
+
+fn resolve_oil(preset: &Preset, oil: Option<&OilInput>) -> Result<Lubricant, InputError> {
+    let base = match preset.operating.oil {
+        OilPreset::Named(n) => presets::named_oil(n).unwrap_or_default(),
+        OilPreset::Properties(p) => p,
+    };
+    let props = match oil {
+        None => base,
+        Some(OilInput::Named(n)) => presets::named_oil(n).ok_or_else(|| {
+            InputError::other(
+                "operating.oil",
+                Some(format!("\"{n}\"")),
+                &format!("{} or an object of properties", presets::OIL_NAMES.join(", ")),
+                format!(
+                    "operating.oil = \"{n}\" is not a known oil; allowed: {} or an object of properties",
+                    presets::OIL_NAMES.join(", ")
+                ),
+            )
+        })?,
+        Some(OilInput::Properties(p)) => {
+            let vogel = p.vogel_a_mpa_s.is_some() || p.vogel_b_c.is_some() || p.vogel_c_c.is_some();
+            let roel = p.viscosity_mpa_s.is_some() || p.temperature_viscosity_per_k.is_some();
+            if vogel && roel {
+                return Err(InputError::other(
+                    "operating.oil",
+                    None,
+                    "either vogel_a_mpa_s, vogel_b_c, vogel_c_c or viscosity_mpa_s, temperature_viscosity_per_k",
+                    "operating.oil: give either the Vogel constants or the Roelands pair, not both".into(),
+                ));
+            }
+            let mut out = base;
+            if vogel || roel {
+                out.vogel_a_mpa_s = p.vogel_a_mpa_s;
+                out.vogel_b_c = p.vogel_b_c;
+                out.vogel_c_c = p.vogel_c_c;
+                out.viscosity_mpa_s = p.viscosity_mpa_s;
+                out.temperature_viscosity_per_k = p.temperature_viscosity_per_k;
+            }
+            macro_rules! take {
+                ($f:ident) => {
+                    if p.$f.is_some() {
+                        out.$f = p.$f;
+                    }
+                };
+            }
+            take!(reference_temperature_c);
+            take!(density_kg_m3);
+            take!(pressure_viscosity_per_gpa);
+            take!(thermal_expansion_per_k);
+            take!(eyring_stress_mpa);
+            out
+        }
+    };
+    let f = "operating.oil";
+    let t_ref = check(
+        &format!("{f}.reference_temperature_c"),
+        props.reference_temperature_c.unwrap_or(40.0),
+        -40.0,
+        300.0,
+        "C",
+    )?;
+    let vt = match (props.vogel_a_mpa_s, props.vogel_b_c, props.vogel_c_c) {
+        (Some(a), Some(b), Some(c)) => ViscosityTemperature::Vogel {
+            a_pa_s: check(&format!("{f}.vogel_a_mpa_s"), a, 1e-6, 1e3, "mPa s")? * 1e-3,
+            b_c: check(&format!("{f}.vogel_b_c"), b, 0.0, 1e4, "C")?,
+            c_c: check(&format!("{f}.vogel_c_c"), c, 41.0, 1e3, "C (above 40 so that T + C > 0 from -40 C)")?,
+        },
+        (None, None, None) => match (props.viscosity_mpa_s, props.temperature_viscosity_per_k) {
+            (Some(v), Some(beta)) => ViscosityTemperature::Roelands {
+                eta0_pa_s: check(&format!("{f}.viscosity_mpa_s"), v, 0.1, 1e4, "mPa s")? * 1e-3,
+                t0_k: t_ref + 273.15,
+                beta0_per_k: check(&format!("{f}.temperature_viscosity_per_k"), beta, 1e-4, 0.2, "1/K")?,
+            },
+            _ => {
+                return Err(InputError::other(
+                    f,
+                    None,
+                    "viscosity_mpa_s with temperature_viscosity_per_k",
+                    "operating.oil: the Roelands form needs both viscosity_mpa_s and temperature_viscosity_per_k".into(),
+                ))
+            }
+        },
+        _ => {
+            return Err(InputError::other(
+                f,
+                None,
+                "all three of vogel_a_mpa_s, vogel_b_c, vogel_c_c",
+                "operating.oil: the Vogel form needs all three of vogel_a_mpa_s, vogel_b_c, vogel_c_c".into(),
+            ))
+        }
+    };
+    Ok(Lubricant {
+        viscosity_temperature: vt,
+        alpha0_per_pa: check(
+            &format!("{f}.pressure_viscosity_per_gpa"),
+            props.pressure_viscosity_per_gpa.unwrap_or(20.0),
+            0.0,
+            60.0,
+            "1/GPa",
+        )? * 1e-9,
+        t_ref_k: t_ref + 273.15,
+        density_kg_m3: check(
+            &format!("{f}.density_kg_m3"),
+            props.density_kg_m3.unwrap_or(860.0),
+            600.0,
+            1200.0,
+            "kg/m^3",
+        )?,
+        thermal_expansion_per_k: check(
+            &format!("{f}.thermal_expansion_per_k"),
+            props.thermal_expansion_per_k.unwrap_or(6.5e-4),
+            0.0,
+            2e-3,
+            "1/K",
+        )?,
+        eyring_stress_pa: check(
+            &format!("{f}.eyring_stress_mpa"),
+            props.eyring_stress_mpa.unwrap_or(2.0),
+            0.05,
+            100.0,
+            "MPa",
+        )? * 1e6,
+    })
+}
