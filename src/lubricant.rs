@@ -126,7 +126,7 @@ impl Lubricant {
                 ));
             }
             let rho = self.at_temperature(t).rho_t;
-            if !(rho > 0.0) {
+            if rho.is_nan() || rho <= 0.0 {
                 return Err(format!(
                     "density at {:.1} C = {rho} kg/m^3 is not positive; check thermal_expansion_per_k",
                     t - 273.15

@@ -240,20 +240,34 @@ pub const DEFAULT_AXIAL_NODES: usize = 61;
 
 /// Parse a request body; the error names the JSON path of the bad field.
 pub fn parse(body: &str) -> Result<EvalRequest, InputError> {
+    if !body.trim_start().starts_with('{') {
+        return Err(InputError::other(
+            "",
+            None,
+            "a JSON object",
+            "malformed request: the body must be a JSON object ({} evaluates the default preset)"
+                .to_string(),
+        ));
+    }
     let de = &mut serde_json::Deserializer::from_str(body);
     match serde_path_to_error::deserialize::<_, EvalRequest>(de) {
         Ok(r) => Ok(r),
         Err(e) => {
             let path = e.path().to_string();
             let inner = e.into_inner();
-            let field = if path == "." { String::new() } else { path };
             let msg = inner.to_string();
+            // A syntax error concerns the body, not the field being read.
+            let field = if path == "." || inner.is_syntax() || inner.is_eof() {
+                String::new()
+            } else {
+                path
+            };
             let allowed = if msg.contains("unknown field") {
                 "the fields listed in the message".to_string()
             } else if inner.is_syntax() || inner.is_eof() {
                 "a JSON object".to_string()
             } else {
-                "see openapi.yaml for the field's type".to_string()
+                "the type named in the message".to_string()
             };
             Err(InputError::other(
                 &field,

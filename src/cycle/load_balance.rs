@@ -49,7 +49,8 @@ pub fn solve_step(
         h_min_m: H_MIN_OVER_SIGMA * sigma,
         h_max_m: H_MAX_M,
     };
-    let start = state.clone();
+    // The warm start, kept in the solver's workspace for the fallback.
+    solver.save_state(state);
     let rep = solver.solve(c, state, Some(&target));
     if rep.converged {
         return StepOutcome {
@@ -59,7 +60,7 @@ pub fn solve_step(
             load_residual: rep.load_residual,
         };
     }
-    *state = start;
+    solver.restore_state(state);
     let mut out = bracketed(solver, c, state, &target);
     out.iterations += rep.iterations;
     out.used_fallback = true;

@@ -84,14 +84,70 @@ pub struct CycleResult {
     pub diagnostics: Diagnostics,
 }
 
-struct GtLaw<'a>(&'a GreenwoodTripp);
+/// The asperity law seen by the friction integral, with its Gaussian tail cut where
+/// it no longer matters: beyond `h_cut_pressure` the asperity pressure is below
+/// [`NEGLIGIBLE_ASPERITY_PRESSURE_PA`] and beyond `h_cut_area` the contact area
+/// fraction is below [`NEGLIGIBLE_AREA_FRACTION`], and both are taken as zero there.
+/// (Away from the apex the Greenwood-Tripp integrals are costly asymptotic series
+/// for values near 1e-50; every sum they enter is unchanged by dropping them.)
+struct GtLaw<'a> {
+    gt: &'a GreenwoodTripp,
+    h_cut_pressure: f64,
+    h_cut_area: f64,
+}
+
+/// Asperity pressures below this are dropped from the friction integral [Pa]
+/// (1e-30 of atmospheric pressure).
+const NEGLIGIBLE_ASPERITY_PRESSURE_PA: f64 = 1e-30 * crate::lubricant::P_ATM;
+/// Contact area fractions below this are dropped from the friction integral [-].
+const NEGLIGIBLE_AREA_FRACTION: f64 = 1e-30;
+
+impl<'a> GtLaw<'a> {
+    fn new(gt: &'a GreenwoodTripp) -> Self {
+        let h_max = 60.0 * gt.sigma();
+        Self {
+            gt,
+            h_cut_pressure: tail_start(
+                |h| gt.pressure(h).0,
+                NEGLIGIBLE_ASPERITY_PRESSURE_PA,
+                h_max,
+            ),
+            h_cut_area: tail_start(|h| gt.area_fraction(h), NEGLIGIBLE_AREA_FRACTION, h_max),
+        }
+    }
+}
+
+/// A gap beyond which the non-increasing `f` is at most `below` (bisection on
+/// [0, h_max]); infinite when `f(h_max)` is still above it.
+fn tail_start(f: impl Fn(f64) -> f64, below: f64, h_max: f64) -> f64 {
+    let at_max = f(h_max);
+    if at_max.is_nan() || at_max > below {
+        return f64::INFINITY;
+    }
+    let (mut lo, mut hi) = (0.0, h_max);
+    for _ in 0..64 {
+        let mid = 0.5 * (lo + hi);
+        if f(mid) <= below {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    hi
+}
 
 impl Asperities for GtLaw<'_> {
     fn pressure(&self, h: f64) -> f64 {
-        self.0.pressure(h).0
+        if h > self.h_cut_pressure {
+            return 0.0;
+        }
+        self.gt.pressure(h).0
     }
     fn area_fraction(&self, h: f64) -> f64 {
-        self.0.area_fraction(h)
+        if h > self.h_cut_area {
+            return 0.0;
+        }
+        self.gt.area_fraction(h)
     }
 }
 
@@ -171,7 +227,7 @@ pub fn run(case: &Case) -> CycleResult {
     let mut cycles = 0;
     let mut periodic = false;
     let mut total_iterations = 0usize;
-    let gt_law = GtLaw(&gt);
+    let gt_law = GtLaw::new(&gt);
     while cycles < set.max_cycles.max(1) {
         cycles += 1;
         for (k, rec) in steps.iter_mut().enumerate() {

@@ -30,6 +30,14 @@ pub fn dphi_x(h_ratio: f64) -> f64 {
     0.90 * 0.56 * (-0.56 * h_ratio).exp()
 }
 
+/// phi_x(H) and d phi_x / dH together (one exponential; the same values as
+/// [`phi_x`] and [`dphi_x`]).
+#[inline]
+pub fn phi_x_and_derivative(h_ratio: f64) -> (f64, f64) {
+    let e = (-0.56 * h_ratio).exp();
+    (1.0 - 0.90 * e, 0.90 * 0.56 * e)
+}
+
 /// Shear flow factor of one rough moving surface, Phi_s(H) (gamma = 1):
 /// 1.899 H^0.98 exp(-0.92 H + 0.05 H^2) for H <= 5, 1.126 exp(-0.25 H) above [-].
 /// (The two branches meet within 0.3 % at H = 5.)
@@ -49,6 +57,18 @@ pub fn dphi_s(h_ratio: f64) -> f64 {
         phi_s(h_ratio) * (0.98 / h_ratio - 0.92 + 0.10 * h_ratio)
     } else {
         -0.25 * phi_s(h_ratio)
+    }
+}
+
+/// Phi_s(H) and d Phi_s / dH together (one evaluation of Phi_s; the same values as
+/// [`phi_s`] and [`dphi_s`]).
+#[inline]
+pub fn phi_s_and_derivative(h_ratio: f64) -> (f64, f64) {
+    let ps = phi_s(h_ratio);
+    if h_ratio <= 5.0 {
+        (ps, ps * (0.98 / h_ratio - 0.92 + 0.10 * h_ratio))
+    } else {
+        (ps, -0.25 * ps)
     }
 }
 
@@ -149,6 +169,8 @@ mod tests {
             assert!((fd - dphi_x(h)).abs() < 1e-8);
             let fd = (phi_s(h + e) - phi_s(h - e)) / (2.0 * e);
             assert!((fd - dphi_s(h)).abs() < 1e-7, "{h}");
+            assert_eq!(phi_x_and_derivative(h), (phi_x(h), dphi_x(h)));
+            assert_eq!(phi_s_and_derivative(h), (phi_s(h), dphi_s(h)));
         }
         let s = 0.3e-6;
         for h in [0.1e-6, 0.5e-6, 1.0e-6] {

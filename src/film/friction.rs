@@ -44,6 +44,7 @@ pub trait Asperities {
 
 /// Friction and loads of the solved `state` (see the module doc for the equations).
 #[allow(clippy::too_many_arguments)]
+#[allow(clippy::needless_range_loop)] // several arrays share the node index
 pub fn friction(
     grid: &FilmGrid,
     state: &FilmState,

@@ -42,7 +42,7 @@
 //! The squeeze term d(rho theta h_T)/dt makes the balance implicit in h_m. The
 //! bordered tridiagonal system is solved with two solves on one factorisation.
 
-use super::flow_factors::{average_gap, dphi_s, dphi_x, phi_s, phi_x};
+use super::flow_factors::{average_gap, phi_s_and_derivative, phi_x_and_derivative};
 use super::tridiag::Tridiag;
 use crate::lubricant::OilState;
 
@@ -145,7 +145,10 @@ impl Default for FilmSettings {
 pub struct LoadTarget<A: Fn(f64) -> (f64, f64)> {
     /// Applied radial load W = (p_e + p_back) b [N/m].
     pub load_n_per_m: f64,
-    /// Asperity pressure p_a(h) and dp_a/dh [Pa, Pa/m] at local gap h [m].
+    /// Asperity pressure p_a(h) and dp_a/dh [Pa, Pa/m] at local gap h [m]. Both
+    /// must shrink in magnitude as the gap opens (true of every Greenwood-Tripp
+    /// form): the solver skips the nodes beyond the first one at which they are
+    /// negligible.
     pub asperity: A,
     /// Allowed range of h_m [m]; a root outside it is reported as not converged.
     pub h_min_m: f64,
@@ -256,8 +259,76 @@ pub struct FilmSolver {
     tri: Tridiag,
     rhs1: Vec<f64>,
     rhs2: Vec<f64>,
-    trial_p: Vec<f64>,
-    trial_t: Vec<f64>,
+    /// Trial state of the line search (reused, never reallocated).
+    trial: FilmState,
+    /// Copy of a warm start, for callers that may have to restart from it.
+    saved: FilmState,
+    /// Loads (W_h, W_a, dW_a/dh_m) of the last merit evaluation with a load target.
+    last_loads: (f64, f64, f64),
+    /// Node of the lowest profile point when the profile falls to it and rises after
+    /// it (a barrel face); `None` for any other shape (every node is evaluated).
+    apex: Option<usize>,
+    /// Asperity load of each node, w_i p_a and w_i dp_a/dh [N/m, N/m^2].
+    wa_node: Vec<f64>,
+    dwa_node: Vec<f64>,
+    /// What the node, face and residual arrays were last evaluated at.
+    evaluated: EvalKey,
+}
+
+/// The inputs of [`FilmSolver::evaluate`], to recognise a repeated evaluation.
+#[derive(Debug, Clone, PartialEq)]
+struct EvalKey {
+    valid: bool,
+    oil: Option<OilState>,
+    u: f64,
+    dt: f64,
+    mass_prev: Vec<f64>,
+    p: Vec<f64>,
+    theta: Vec<f64>,
+    h_m: f64,
+}
+
+impl EvalKey {
+    fn matches(&self, c: &StepConditions, state: &FilmState) -> bool {
+        self.valid
+            && self.oil.as_ref() == Some(c.oil)
+            && self.u == c.u
+            && self.dt == c.dt
+            && self.h_m == state.h_m
+            && self.p == state.p
+            && self.theta == state.theta
+            && self.mass_prev == c.mass_prev
+    }
+
+    fn record(&mut self, c: &StepConditions, state: &FilmState) {
+        self.valid = true;
+        self.oil = Some(*c.oil);
+        self.u = c.u;
+        self.dt = c.dt;
+        self.h_m = state.h_m;
+        self.p.clone_from(&state.p);
+        self.theta.clone_from(&state.theta);
+        self.mass_prev.clear();
+        self.mass_prev.extend_from_slice(c.mass_prev);
+    }
+}
+
+/// Asperity contributions below this share of the load (film and asperity) are
+/// not evaluated: 1e-30 is fourteen orders of magnitude below the resolution of a
+/// double, so the sums are unchanged by it (see `FilmSolver::loads`).
+const NEGLIGIBLE_ASPERITY_SHARE: f64 = 1e-30;
+
+/// The node of the lowest profile point if `hs` is non-increasing up to it and
+/// non-decreasing after it.
+fn unimodal_apex(hs: &[f64]) -> Option<usize> {
+    let apex = hs
+        .iter()
+        .enumerate()
+        .min_by(|a, b| a.1.total_cmp(b.1))
+        .map(|(i, _)| i)?;
+    let falls = hs[..=apex].windows(2).all(|w| w[0] >= w[1]);
+    let rises = hs[apex..].windows(2).all(|w| w[0] <= w[1]);
+    (falls && rises).then_some(apex)
 }
 
 /// Scales that make the residuals dimensionless.
@@ -278,6 +349,7 @@ impl FilmSolver {
         let m = n - 2;
         let z = |k| vec![0.0; k];
         Self {
+            apex: unimodal_apex(&grid.hs_node),
             grid,
             settings,
             rough,
@@ -303,8 +375,21 @@ impl FilmSolver {
             tri: Tridiag::new(m),
             rhs1: z(m),
             rhs2: z(m),
-            trial_p: z(n),
-            trial_t: z(n),
+            trial: FilmState::flooded(n, 0.0, 0.0),
+            saved: FilmState::flooded(n, 0.0, 0.0),
+            last_loads: (0.0, 0.0, 0.0),
+            wa_node: z(n),
+            dwa_node: z(n),
+            evaluated: EvalKey {
+                valid: false,
+                oil: None,
+                u: 0.0,
+                dt: 0.0,
+                mass_prev: z(n),
+                p: z(n),
+                theta: z(n),
+                h_m: 0.0,
+            },
         }
     }
 
@@ -321,6 +406,21 @@ impl FilmSolver {
     /// The roughness used by the flow factors.
     pub fn roughness(&self) -> &FlowRoughness {
         &self.rough
+    }
+
+    /// Keep a copy of `state` in the workspace (a warm start to come back to);
+    /// allocation-free once the workspace has seen a state of this size.
+    pub fn save_state(&mut self, state: &FilmState) {
+        self.saved.p.clone_from(&state.p);
+        self.saved.theta.clone_from(&state.theta);
+        self.saved.h_m = state.h_m;
+    }
+
+    /// Copy the state kept by [`FilmSolver::save_state`] into `state`.
+    pub fn restore_state(&self, state: &mut FilmState) {
+        state.p.clone_from(&self.saved.p);
+        state.theta.clone_from(&self.saved.theta);
+        state.h_m = self.saved.h_m;
     }
 
     /// Set the boundary values of `state` for these conditions: edge pressures, and
@@ -366,12 +466,13 @@ impl FilmSolver {
         for f in 0..n - 1 {
             let h = state.h_m + self.grid.hs_face[f];
             let hr = h / sigma;
-            let px = phi_x(hr);
+            let (px, dpx) = phi_x_and_derivative(hr);
             self.cp_face[f] = px * h * h * h / 12.0;
-            self.dcp_face[f] = (dphi_x(hr) / sigma * h * h * h + 3.0 * px * h * h) / 12.0;
+            self.dcp_face[f] = (dpx / sigma * h * h * h + 3.0 * px * h * h) / 12.0;
             let (ht, dht) = average_gap(h, sigma);
-            self.g_face[f] = ht + ws * sigma * phi_s(hr);
-            self.dg_face[f] = dht + ws * dphi_s(hr);
+            let (ps, dps) = phi_s_and_derivative(hr);
+            self.g_face[f] = ht + ws * sigma * ps;
+            self.dg_face[f] = dht + ws * dps;
         }
         let dx = self.grid.dx;
         for f in 0..n - 1 {
@@ -385,6 +486,7 @@ impl FilmSolver {
             let mass = self.rho[i] * state.theta[i] * self.ht[i];
             self.res[i - 1] = self.q[i] - self.q[i - 1] + dx * inv_dt * (mass - c.mass_prev[i]);
         }
+        self.evaluated.record(c, state);
     }
 
     fn scales<A: Fn(f64) -> (f64, f64)>(
@@ -418,19 +520,11 @@ impl FilmSolver {
         }
     }
 
-    /// Load carried by the film (trapezoid of p, half-Sommerfeld truncated) and the
-    /// asperities [N/m], and d(asperity load)/d h_m.
-    fn loads<A: Fn(f64) -> (f64, f64)>(
-        &self,
-        c: &StepConditions,
-        state: &FilmState,
-        asperity: &A,
-    ) -> (f64, f64, f64) {
+    /// Load carried by the film (trapezoid of p, half-Sommerfeld truncated) [N/m].
+    fn film_pressure_load(&self, c: &StepConditions, state: &FilmState) -> f64 {
         let n = self.grid.len();
         let hs = self.settings.cavitation == Cavitation::HalfSommerfeld;
         let mut wh = 0.0;
-        let mut wa = 0.0;
-        let mut dwa = 0.0;
         for i in 0..n {
             let w = self.grid.weight(i);
             let p = if hs && i > 0 && i + 1 < n {
@@ -439,9 +533,71 @@ impl FilmSolver {
                 state.p[i]
             };
             wh += w * p;
-            let (pa, dpa) = asperity(state.h_m + self.grid.hs_node[i]);
-            wa += w * pa;
-            dwa += w * dpa;
+        }
+        wh
+    }
+
+    /// Load carried by the film and the asperities [N/m], and d(asperity load)/d h_m.
+    ///
+    /// The asperity law is the costly part (the Greenwood-Tripp integrals at every
+    /// node), and away from the apex of a barrel face it is many orders of magnitude
+    /// below anything that can show in double precision. For a unimodal profile the
+    /// nodes are visited outward from the apex, and each side stops at the first node
+    /// whose asperity load and its h_m-derivative are both below
+    /// [`NEGLIGIBLE_ASPERITY_SHARE`] of the load already summed: the law decreases as
+    /// the gap opens (see [`LoadTarget::asperity`]), so every node beyond it is
+    /// smaller still. The kept terms are summed in node order, as the full sum is.
+    fn loads<A: Fn(f64) -> (f64, f64)>(
+        &mut self,
+        c: &StepConditions,
+        state: &FilmState,
+        asperity: &A,
+    ) -> (f64, f64, f64) {
+        let n = self.grid.len();
+        let wh = self.film_pressure_load(c, state);
+        let (lo, hi) = match self.apex {
+            None => {
+                for i in 0..n {
+                    let w = self.grid.weight(i);
+                    let (pa, dpa) = asperity(state.h_m + self.grid.hs_node[i]);
+                    self.wa_node[i] = w * pa;
+                    self.dwa_node[i] = w * dpa;
+                }
+                (0, n - 1)
+            }
+            Some(apex) => {
+                let mut scale = wh.abs();
+                let mut visit = |i: usize, scale: &mut f64| -> bool {
+                    let w = self.grid.weight(i);
+                    let (pa, dpa) = asperity(state.h_m + self.grid.hs_node[i]);
+                    let (wa, dwa) = (w * pa, w * dpa);
+                    self.wa_node[i] = wa;
+                    self.dwa_node[i] = dwa;
+                    let negligible = wa.abs() <= NEGLIGIBLE_ASPERITY_SHARE * *scale
+                        && (dwa * state.h_m).abs() <= NEGLIGIBLE_ASPERITY_SHARE * *scale;
+                    *scale = scale.max(wa.abs());
+                    negligible
+                };
+                visit(apex, &mut scale);
+                let mut lo = apex;
+                while lo > 0 && !visit(lo - 1, &mut scale) {
+                    lo -= 1;
+                }
+                // Include the first negligible node (already evaluated) in the sum.
+                lo = lo.saturating_sub(1);
+                let mut hi = apex;
+                while hi + 1 < n && !visit(hi + 1, &mut scale) {
+                    hi += 1;
+                }
+                hi = (hi + 1).min(n - 1);
+                (lo, hi)
+            }
+        };
+        let mut wa = 0.0;
+        let mut dwa = 0.0;
+        for i in lo..=hi {
+            wa += self.wa_node[i];
+            dwa += self.dwa_node[i];
         }
         (wh, wa, dwa)
     }
@@ -499,17 +655,34 @@ impl FilmSolver {
         let mut report = SolveReport::default();
         let mut merit_prev = f64::INFINITY;
         let mut stalled = 0usize;
+        // Scales and merit of `state` when the workspace already holds its evaluation
+        // (the line search evaluated the trial that became `state`).
+        let mut carried: Option<(Scales, (f64, f64, f64, f64))> = None;
+        // The trial lives in the workspace; taken out for the iteration so that it
+        // can be evaluated by `&mut self` methods, put back before returning.
+        let mut trial = std::mem::replace(&mut self.trial, FilmState::flooded(0, 0.0, 0.0));
+        if trial.p.len() != n {
+            trial = state.clone();
+        }
+        trial.p[0] = state.p[0];
+        trial.p[n - 1] = state.p[n - 1];
+        trial.theta.copy_from_slice(&state.theta);
         for iter in 0..=max_iterations {
-            let s = self.scales(c, state, load);
-            self.evaluate(c, state);
-            let (merit, max_r, max_fb, load_res) = self.merit(c, state, load, &s);
+            let (s, (merit, max_r, max_fb, load_res)) = match carried.take() {
+                Some(e) => e,
+                None => {
+                    let s = self.scales(c, state, load);
+                    self.evaluate(c, state);
+                    (s, self.merit(c, state, load, &s))
+                }
+            };
             report.iterations = iter;
             report.mass_residual = max_r;
             report.complementarity_residual = max_fb;
             report.load_residual = load_res.abs();
             if max_r <= tol && max_fb <= tol && load_res.abs() <= tol {
                 report.converged = true;
-                return report;
+                break;
             }
             if iter == max_iterations {
                 break;
@@ -695,7 +868,8 @@ impl FilmSolver {
                 // Border: load row r . z + d dy = g.
                 self.rhs2.copy_from_slice(&self.jy);
                 self.tri.solve(&mut self.rhs2);
-                let (wh, wa, dwa) = self.loads(c, state, &l.asperity);
+                // The merit evaluation of `state` computed its loads.
+                let (wh, wa, dwa) = self.last_loads;
                 let g = -(wh + wa - l.load_n_per_m) / s.w;
                 let mut rz1 = 0.0;
                 let mut rz2 = 0.0;
@@ -726,20 +900,18 @@ impl FilmSolver {
             let mut alpha = 1.0;
             let mut accepted = false;
             let h0 = state.h_m;
-            self.trial_p.copy_from_slice(&state.p);
-            self.trial_t.copy_from_slice(&state.theta);
-            let mut trial = state.clone();
             for _ in 0..12 {
                 for k in 0..m {
                     let i = k + 1;
                     trial.p[i] =
-                        self.trial_p[i] + alpha * (self.coef_p[k] * self.rhs1[k] + self.off_p[k]);
+                        state.p[i] + alpha * (self.coef_p[k] * self.rhs1[k] + self.off_p[k]);
                     if mode == Cavitation::Jfo {
-                        trial.theta[i] = self.trial_t[i]
+                        trial.theta[i] = state.theta[i]
                             + alpha * (self.coef_t[k] * self.rhs1[k] + self.off_t[k]);
                     }
                 }
                 trial.h_m = h0 * (alpha * dy).exp();
+                carried = None;
                 if let Some(l) = load {
                     if !(trial.h_m >= l.h_min_m && trial.h_m <= l.h_max_m) {
                         alpha *= 0.5;
@@ -748,7 +920,9 @@ impl FilmSolver {
                 }
                 let st = self.scales(c, &trial, load);
                 self.evaluate(c, &trial);
-                let (mt, _, _, _) = self.merit(c, &trial, load, &st);
+                let eval = self.merit(c, &trial, load, &st);
+                carried = Some((st, eval));
+                let mt = eval.0;
                 if mt.is_finite()
                     && (mt <= (1.0 - 1e-4 * alpha) * merit
                         || (mode == Cavitation::Reynolds && alpha == 1.0 && iter < 8))
@@ -770,6 +944,7 @@ impl FilmSolver {
             state.theta.copy_from_slice(&trial.theta);
             state.h_m = trial.h_m;
         }
+        self.trial = trial;
         report
     }
 
@@ -820,7 +995,8 @@ impl FilmSolver {
         }
         let mut lr = 0.0;
         if let Some(l) = load {
-            let (wh, wa, _) = self.loads(c, state, &l.asperity);
+            self.last_loads = self.loads(c, state, &l.asperity);
+            let (wh, wa, _) = self.last_loads;
             lr = (wh + wa - l.load_n_per_m) / s.w;
             merit += lr * lr;
         }
@@ -830,13 +1006,16 @@ impl FilmSolver {
     /// Film pressure load W_h = integral p dx [N/m] at a solved state (truncated
     /// at p_c for half-Sommerfeld).
     pub fn film_load(&self, c: &StepConditions, state: &FilmState) -> f64 {
-        self.loads(c, state, &|_| (0.0, 0.0)).0
+        self.film_pressure_load(c, state)
     }
 
     /// Mass flux at each face [kg/(m s)] and the film mass balance of a solved
     /// state: inflow - outflow against the change of the stored film.
     pub fn mass_balance(&mut self, c: &StepConditions, state: &FilmState) -> FilmBalance {
-        self.evaluate(c, state);
+        // The solve usually ends on an evaluation of this very state.
+        if !self.evaluated.matches(c, state) {
+            self.evaluate(c, state);
+        }
         let n = self.grid.len();
         let dx = self.grid.dx;
         let inv_dt = if c.dt.is_finite() { 1.0 / c.dt } else { 0.0 };

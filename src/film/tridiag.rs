@@ -73,7 +73,7 @@ impl Tridiag {
                 self.diag[i + 1] = temp - f * self.diag[i + 1];
                 if i + 1 < n - 1 {
                     self.upper2[i] = self.upper[i + 1];
-                    self.upper[i + 1] = -f * self.upper[i + 1];
+                    self.upper[i + 1] *= -f;
                 }
             }
         }

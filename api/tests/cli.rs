@@ -1,0 +1,154 @@
+//! The `ringpack` command line: the default evaluation, the presets listing, and
+//! bad input (exit code 2 and a JSON error on standard error naming the field).
+
+use std::io::Write;
+use std::process::{Command, Stdio};
+
+fn ringpack(args: &[&str], stdin: &str) -> (i32, String, String) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_ringpack"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("spawn ringpack");
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(stdin.as_bytes())
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn empty_object_evaluates_the_default_preset() {
+    let (code, out, err) = ringpack(&["eval"], "{}");
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["preset"], "turnbull2021-si");
+    for k in [
+        "fmep_kpa",
+        "friction_power_w",
+        "friction_work_j_per_cycle",
+        "min_film_um",
+        "min_film_crank_deg",
+        "min_lambda",
+        "max_asperity_pressure_mpa",
+        "boundary_friction_share",
+    ] {
+        assert!(v["summary"][k].is_number(), "summary.{k} missing");
+    }
+    for k in ["converged", "cycles", "periodicity_residual", "wall_ms"] {
+        assert!(!v["diagnostics"][k].is_null(), "diagnostics.{k} missing");
+    }
+    assert!(v.get("traces").is_none());
+}
+
+#[test]
+fn a_file_argument_and_traces_work() {
+    let dir = std::env::temp_dir().join(format!("ringpack-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let f = dir.join("req.json");
+    std::fs::write(
+        &f,
+        r#"{"include_traces": true, "design": {"tension_n": 14}}"#,
+    )
+    .unwrap();
+    let (code, out, err) = ringpack(&["eval", f.to_str().unwrap()], "");
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["design"]["tension_n"], 14.0);
+    for k in [
+        "crank_deg",
+        "min_film_um",
+        "friction_n",
+        "friction_power_w",
+        "cylinder_pressure_bar",
+    ] {
+        assert_eq!(v["traces"][k].as_array().unwrap().len(), 720, "traces.{k}");
+    }
+}
+
+#[test]
+fn presets_lists_all_three_with_defaults() {
+    let (code, out, _) = ringpack(&["presets"], "");
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let names: Vec<&str> = v["presets"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        names,
+        ["turnbull2021-si", "diesel-95x117", "wolff-marine-2s"]
+    );
+    assert_eq!(v["presets"][0]["bore_mm"], 89.04);
+}
+
+fn expect_error(body: &str, field: &str) -> serde_json::Value {
+    let (code, out, err) = ringpack(&["eval"], body);
+    assert_eq!(code, 2, "{body}: stdout {out}");
+    assert!(out.is_empty());
+    let v: serde_json::Value =
+        serde_json::from_str(&err).unwrap_or_else(|_| panic!("not JSON: {err}"));
+    assert_eq!(v["error"], "invalid_input");
+    assert_eq!(v["field"], field, "{body}: {v}");
+    assert!(v["message"].as_str().unwrap().len() > 10);
+    v
+}
+
+#[test]
+fn out_of_range_values_name_the_field_value_and_range() {
+    let v = expect_error(r#"{"design":{"tension_n":-3}}"#, "design.tension_n");
+    assert_eq!(v["value"], "-3");
+    assert!(v["allowed"].as_str().unwrap().contains("[0.5, 5000]"));
+    expect_error(
+        r#"{"design":{"barrel_offset_um":900}}"#,
+        "design.barrel_offset_um",
+    );
+    expect_error(r#"{"operating":{"speed_rpm":0}}"#, "operating.speed_rpm");
+    expect_error(r#"{"solver":{"axial_nodes":3}}"#, "solver.axial_nodes");
+    expect_error(r#"{"operating":{"oil":"castor"}}"#, "operating.oil");
+    expect_error(r#"{"preset":"v12"}"#, "preset");
+    expect_error(
+        r#"{"operating":{"pressure_trace":{"crank_deg":[0,10,5],"pressure_bar":[1,2,3]}}}"#,
+        "operating.pressure_trace.crank_deg[2]",
+    );
+}
+
+#[test]
+fn wrong_types_unknown_fields_and_malformed_json_are_rejected() {
+    expect_error(r#"{"design":{"tension_n":"ten"}}"#, "design.tension_n");
+    let v = expect_error(r#"{"design":{"tension":10}}"#, "design.tension");
+    assert!(v["message"].as_str().unwrap().contains("unknown field"));
+    expect_error(r#"{"bogus":1}"#, "bogus");
+    expect_error(r#"{"design":"#, "");
+    expect_error("", "");
+    expect_error("[1,2]", "");
+}
+
+#[test]
+fn a_measured_trace_is_accepted() {
+    // A crude motored-like trace: the solver must take it and converge.
+    let crank: Vec<f64> = (0..72).map(|i| i as f64 * 10.0).collect();
+    let p: Vec<f64> = crank
+        .iter()
+        .map(|c| {
+            let d = ((c + 360.0) % 720.0 - 360.0f64).abs();
+            1.0 + 40.0 * (-(d / 40.0).powi(2)).exp()
+        })
+        .collect();
+    let body = serde_json::json!({"operating": {"pressure_trace": {"crank_deg": crank, "pressure_bar": p}}});
+    let (code, out, err) = ringpack(&["eval"], &body.to_string());
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["diagnostics"]["converged"], true);
+}

@@ -1,0 +1,1413 @@
+//! Generates the validation report `docs/validation.md` and its plots in `docs/img/`.
+//!
+//! Run it with `cargo run --release --example validation`. Every number in the report
+//! comes from this run: the solver is driven through its public JSON interface
+//! ([`ringpack::report::evaluate`]) exactly as the CLI and the service drive it, with a
+//! deterministic clock (wall times are measured here, around the calls, and only shown in
+//! the columns labelled as such).
+//!
+//! Sections:
+//! 1. mesh and crank-step convergence at each preset's defaults (the 1 % criterion);
+//! 2. the Greenwood-Tripp integrals against the seeds' fits;
+//! 3. seed 001 (diesel): film and friction against speed and oil grade;
+//! 4. seed 002 (marine two-stroke): film and friction near TDC at four loads;
+//! 5. seed 000 (SI engine): headline figures, cavitation and asperity options;
+//! 6. plots over the cycle for each preset and film against speed for the diesel;
+//! 7. how to read the comparison, the model's simplifications and the presets' notes;
+//!
+//! and an appendix with the diagnostics of every run.
+
+use plotters::coord::types::RangedCoordf64;
+use plotters::prelude::*;
+use ringpack::contact::integrals;
+use ringpack::report::{evaluate, EvalResponse, TracesOut};
+use serde_json::{json, Value};
+use std::error::Error;
+use std::f64::consts::PI;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+type Res<T> = Result<T, Box<dyn Error>>;
+
+/// The presets, in report order.
+const PRESETS: [&str; 3] = ["turnbull2021-si", "diesel-95x117", "wolff-marine-2s"];
+
+/// The convergence criterion: relative change of FMEP and minimum film.
+const CONVERGENCE_TOLERANCE: f64 = 0.01;
+
+/// Marine engine bore [m] (seed 002 Table 1), for forces per unit circumference.
+const MARINE_BORE_M: f64 = 0.580;
+
+// ---------------------------------------------------------------------------------------
+// Running the solver
+// ---------------------------------------------------------------------------------------
+
+/// One successful evaluation and its wall time.
+struct Run {
+    resp: EvalResponse,
+    wall_s: f64,
+}
+
+impl Run {
+    fn traces(&self) -> &TracesOut {
+        self.resp
+            .traces
+            .as_ref()
+            .expect("every request of this report asks for traces")
+    }
+}
+
+/// One line of the diagnostics appendix.
+struct LogRow {
+    label: String,
+    wall_s: f64,
+    outcome: Result<ringpack::report::DiagnosticsOut, String>,
+}
+
+/// Runs requests and keeps the diagnostics of every run.
+#[derive(Default)]
+struct Runner {
+    log: Vec<LogRow>,
+}
+
+impl Runner {
+    /// Evaluate `body` (traces are always requested); an input error comes back as its
+    /// message.
+    fn eval(&mut self, label: &str, mut body: Value) -> Result<Run, String> {
+        body["include_traces"] = json!(true);
+        let t0 = Instant::now();
+        let out = evaluate(&body.to_string(), &|| 0.0);
+        let wall_s = t0.elapsed().as_secs_f64();
+        match out {
+            Ok(resp) => {
+                eprintln!(
+                    "  {label}: {wall_s:.2} s, converged {}",
+                    resp.diagnostics.converged
+                );
+                self.log.push(LogRow {
+                    label: label.to_string(),
+                    wall_s,
+                    outcome: Ok(resp.diagnostics),
+                });
+                Ok(Run { resp, wall_s })
+            }
+            Err(e) => {
+                eprintln!("  {label}: input error: {}", e.message);
+                self.log.push(LogRow {
+                    label: label.to_string(),
+                    wall_s,
+                    outcome: Err(e.message.clone()),
+                });
+                Err(e.message)
+            }
+        }
+    }
+
+    /// Runs whose diagnostics say they did not converge, or that failed steps.
+    fn flagged(&self) -> Vec<&LogRow> {
+        self.log
+            .iter()
+            .filter(|r| match &r.outcome {
+                Ok(d) => !d.converged || d.failed_steps > 0,
+                Err(_) => false,
+            })
+            .collect()
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// Formatting and trace helpers
+// ---------------------------------------------------------------------------------------
+
+/// `x` to `n` significant digits (scientific notation when very small or large).
+fn sig(x: f64, n: usize) -> String {
+    if !x.is_finite() {
+        return format!("{x}");
+    }
+    if x == 0.0 {
+        return "0".to_string();
+    }
+    let mag = x.abs().log10().floor() as i32;
+    if !(-3..6).contains(&mag) {
+        return format!("{:.*e}", n.saturating_sub(1), x);
+    }
+    let decimals = (n as i32 - 1 - mag).max(0) as usize;
+    format!("{x:.decimals$}")
+}
+
+/// A relative change as a signed percentage.
+fn pct(r: f64) -> String {
+    format!("{:+.3} %", r * 100.0)
+}
+
+/// Relative change of `x` against `base`.
+fn rel(x: f64, base: f64) -> f64 {
+    (x - base) / base
+}
+
+/// "yes" / "**no**".
+fn yes_no(b: bool) -> &'static str {
+    if b {
+        "yes"
+    } else {
+        "**no**"
+    }
+}
+
+/// Cycle length [deg] of a preset.
+fn cycle_deg(preset: &str) -> f64 {
+    if preset == "wolff-marine-2s" {
+        360.0
+    } else {
+        720.0
+    }
+}
+
+/// Distance in crank angle from TDC (0 or a multiple of 360 deg) [deg].
+fn from_tdc(crank: f64) -> f64 {
+    let m = crank.rem_euclid(360.0);
+    m.min(360.0 - m)
+}
+
+/// True in the middle third of a stroke (60-120 deg past each dead centre).
+fn mid_third(crank: f64) -> bool {
+    let m = crank.rem_euclid(180.0);
+    (60.0..=120.0).contains(&m)
+}
+
+/// Smallest and largest of `v` where `keep(crank)`.
+fn min_max_where(tr: &TracesOut, v: &[f64], keep: impl Fn(f64) -> bool) -> (f64, f64) {
+    tr.crank_deg
+        .iter()
+        .zip(v)
+        .filter(|(c, _)| keep(**c))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), (_, &x)| {
+            (lo.min(x), hi.max(x))
+        })
+}
+
+/// Largest |v| where `keep(crank)`, with its crank angle: (signed value, crank).
+fn peak_abs_where(tr: &TracesOut, v: &[f64], keep: impl Fn(f64) -> bool) -> (f64, f64) {
+    tr.crank_deg.iter().zip(v).filter(|(c, _)| keep(**c)).fold(
+        (0.0, f64::NAN),
+        |(best, at), (&c, &x)| {
+            if x.abs() > best.abs() || at.is_nan() {
+                (x, c)
+            } else {
+                (best, at)
+            }
+        },
+    )
+}
+
+/// Smallest v where `keep(crank)`, with its crank angle.
+fn min_where(tr: &TracesOut, v: &[f64], keep: impl Fn(f64) -> bool) -> (f64, f64) {
+    tr.crank_deg.iter().zip(v).filter(|(c, _)| keep(**c)).fold(
+        (f64::INFINITY, f64::NAN),
+        |(best, at), (&c, &x)| {
+            if x < best {
+                (x, c)
+            } else {
+                (best, at)
+            }
+        },
+    )
+}
+
+/// The value of `v` at the sample nearest to `crank`.
+fn at_crank(tr: &TracesOut, v: &[f64], crank: f64) -> f64 {
+    let i = tr
+        .crank_deg
+        .iter()
+        .enumerate()
+        .min_by(|a, b| {
+            (a.1 - crank)
+                .abs()
+                .partial_cmp(&(b.1 - crank).abs())
+                .unwrap_or(std::cmp::Ordering::Equal)
+        })
+        .map(|(i, _)| i)
+        .unwrap_or(0);
+    v[i]
+}
+
+// ---------------------------------------------------------------------------------------
+// 1. Convergence
+// ---------------------------------------------------------------------------------------
+
+/// Convergence tables; returns each preset's default run (crank step 1.0, 61 nodes).
+fn section_convergence(rn: &mut Runner, md: &mut String) -> Res<Vec<(&'static str, Run)>> {
+    writeln!(md, "## 1. Convergence at the defaults of each preset\n")?;
+    writeln!(
+        md,
+        "Criterion (DESIGN.md, Verification 3): halving the crank step and doubling the nodes \
+         across the ring face change FMEP and the minimum film by under {:.0} %. Each row is \
+         compared with the default (crank step 1.0 deg, 61 nodes). The wall time is this \
+         machine's, single thread.\n",
+        CONVERGENCE_TOLERANCE * 100.0
+    )?;
+    let settings = [(1.0, 61usize), (0.5, 61), (1.0, 121), (0.5, 121)];
+    let mut defaults = Vec::new();
+    let mut verdicts = Vec::new();
+    for preset in PRESETS {
+        writeln!(md, "### {preset}\n")?;
+        writeln!(
+            md,
+            "| crank step [deg] | nodes | FMEP [kPa] | change | min film [um] | change | \
+             min film at [deg] | film at the default's min-film angle [um] | change | \
+             converged | wall [s] | verdict |"
+        )?;
+        writeln!(md, "|---|---|---|---|---|---|---|---|---|---|---|---|")?;
+        let mut base: Option<Run> = None;
+        let mut all_converged = true;
+        let mut worst_fmep: (f64, String) = (0.0, String::new());
+        let mut worst_film: (f64, String) = (0.0, String::new());
+        for (step, nodes) in settings {
+            let label = format!("{preset} step {step} nodes {nodes}");
+            let body = json!({
+                "preset": preset,
+                "solver": {"crank_step_deg": step, "axial_nodes": nodes},
+            });
+            let run = match rn.eval(&label, body) {
+                Ok(r) => r,
+                Err(e) => {
+                    writeln!(
+                        md,
+                        "| {step} | {nodes} | input error: {e} |||||||||| FAIL |"
+                    )?;
+                    all_converged = false;
+                    continue;
+                }
+            };
+            let s = run.resp.summary;
+            let d = run.resp.diagnostics;
+            all_converged &= d.converged;
+            match &base {
+                None => {
+                    writeln!(
+                        md,
+                        "| {step} | {nodes} | {} | (default) | {} | (default) | {} | {} | (default) | {} | {:.2} | |",
+                        sig(s.fmep_kpa, 5),
+                        sig(s.min_film_um, 5),
+                        s.min_film_crank_deg,
+                        sig(s.min_film_um, 5),
+                        yes_no(d.converged),
+                        run.wall_s
+                    )?;
+                    base = Some(run);
+                }
+                Some(b) => {
+                    let bs = b.resp.summary;
+                    let df = rel(s.fmep_kpa, bs.fmep_kpa);
+                    let dh = rel(s.min_film_um, bs.min_film_um);
+                    let tr = run.traces();
+                    let same = at_crank(tr, &tr.min_film_um, bs.min_film_crank_deg);
+                    let pass = df.abs() < CONVERGENCE_TOLERANCE
+                        && dh.abs() < CONVERGENCE_TOLERANCE
+                        && d.converged;
+                    let at = format!("step {step} deg, {nodes} nodes");
+                    if df.abs() > worst_fmep.0.abs() {
+                        worst_fmep = (df, at.clone());
+                    }
+                    if dh.abs() > worst_film.0.abs() {
+                        worst_film = (dh, at);
+                    }
+                    let verdict = if pass {
+                        "PASS".to_string()
+                    } else if !d.converged {
+                        format!("**FAIL** (not converged; {} / {})", pct(df), pct(dh))
+                    } else {
+                        format!("**FAIL** ({} / {})", pct(df), pct(dh))
+                    };
+                    writeln!(
+                        md,
+                        "| {step} | {nodes} | {} | {} | {} | {} | {} | {} | {} | {} | {:.2} | {verdict} |",
+                        sig(s.fmep_kpa, 5),
+                        pct(df),
+                        sig(s.min_film_um, 5),
+                        pct(dh),
+                        s.min_film_crank_deg,
+                        sig(same, 5),
+                        pct(rel(same, bs.min_film_um)),
+                        yes_no(d.converged),
+                        run.wall_s
+                    )?;
+                }
+            }
+        }
+        writeln!(md)?;
+        verdicts.push((preset, all_converged, worst_fmep, worst_film));
+        if let Some(b) = base {
+            defaults.push((preset, b));
+        }
+    }
+    let verdict = |x: f64| {
+        if x.abs() < CONVERGENCE_TOLERANCE {
+            "PASS"
+        } else {
+            "FAIL"
+        }
+    };
+    writeln!(
+        md,
+        "Summary (largest change of each quantity over the refined runs):\n"
+    )?;
+    for (preset, converged, wf, wh) in &verdicts {
+        writeln!(
+            md,
+            "- {preset}: FMEP **{}** ({} at {}); min film **{}** ({} at {}); all runs \
+             converged: {}",
+            verdict(wf.0),
+            pct(wf.0),
+            wf.1,
+            verdict(wh.0),
+            pct(wh.0),
+            wh.1,
+            yes_no(*converged)
+        )?;
+    }
+    writeln!(
+        md,
+        "\nThe column \"film at the default's min-film angle\" reads the refined run at the \
+         crank angle where the default run has its minimum: when it moves as much as the \
+         minimum itself, the change is a discretisation error of the film near the dead \
+         centre (the squeeze term's time step), not an artefact of sampling the minimum at \
+         whole degrees.\n"
+    )?;
+    Ok(defaults)
+}
+
+/// The observed order of the minimum film in the crank step (steps 1, 0.5, 0.25 deg at 61
+/// nodes), read at the default run's min-film angle, and a Richardson estimate of the
+/// default's error.
+fn section_step_order(
+    rn: &mut Runner,
+    md: &mut String,
+    defaults: &[(&'static str, Run)],
+) -> Res<()> {
+    writeln!(
+        md,
+        "### Crank-step order of the minimum film
+"
+    )?;
+    writeln!(
+        md,
+        "The film at the default run's min-film angle (a whole degree, so a sample of every \
+         run) at crank steps 1, 0.5 and 0.25 deg, 61 nodes. Observed order \
+         p = log2(|h(1) - h(0.5)| / |h(0.5) - h(0.25)|); the extrapolated film is \
+         h(0.25) - (h(0.5) - h(0.25)) / (2^p - 1), and the last column is the default's error \
+         against it.\n"
+    )?;
+    writeln!(
+        md,
+        "| preset | angle [deg] | h(1) [um] | h(0.5) [um] | h(0.25) [um] | observed order | \
+         extrapolated [um] | error of the default | FMEP(0.25) vs default |"
+    )?;
+    writeln!(md, "|---|---|---|---|---|---|---|---|---|")?;
+    for (preset, base) in defaults {
+        let angle = base.resp.summary.min_film_crank_deg;
+        let h1 = base.resp.summary.min_film_um;
+        let mut film = Vec::new();
+        let mut fmep = f64::NAN;
+        for step in [0.5, 0.25] {
+            let body = json!({
+                "preset": preset,
+                "solver": {"crank_step_deg": step, "axial_nodes": 61},
+            });
+            match rn.eval(&format!("{preset} step {step} nodes 61 (order)"), body) {
+                Ok(r) => {
+                    let tr = r.traces();
+                    film.push(at_crank(tr, &tr.min_film_um, angle));
+                    fmep = r.resp.summary.fmep_kpa;
+                }
+                Err(e) => writeln!(md, "| {preset} | input error at step {step}: {e} ||||||||")?,
+            }
+        }
+        if let [h05, h025] = film[..] {
+            let p = ((h1 - h05).abs() / (h05 - h025).abs()).log2();
+            let (extra, err) = if p.is_finite() && p > 0.0 {
+                let hx = h025 - (h05 - h025) / (2f64.powf(p) - 1.0);
+                (sig(hx, 4), pct(rel(h1, hx)))
+            } else {
+                ("-".to_string(), "-".to_string())
+            };
+            writeln!(
+                md,
+                "| {preset} | {angle} | {} | {} | {} | {:.2} | {extra} | {err} | {} |",
+                sig(h1, 4),
+                sig(h05, 4),
+                sig(h025, 4),
+                p,
+                pct(rel(fmep, base.resp.summary.fmep_kpa)),
+            )?;
+        }
+    }
+    writeln!(md)?;
+    Ok(())
+}
+
+// ---------------------------------------------------------------------------------------
+// 2. Greenwood-Tripp
+// ---------------------------------------------------------------------------------------
+
+/// First lambda of `rows` at which the fit in column `fit` departs from the exact value in
+/// column `exact` by more than `tol` (relative).
+fn first_departure(rows: &[[f64; 6]], exact: usize, fit: usize, tol: f64) -> Option<f64> {
+    rows.iter()
+        .find(|r| (r[fit] / r[exact] - 1.0).abs() > tol)
+        .map(|r| r[0])
+}
+
+fn section_greenwood_tripp(md: &mut String) -> Res<()> {
+    writeln!(
+        md,
+        "## 2. Greenwood-Tripp integrals against the seeds' fits\n"
+    )?;
+    writeln!(
+        md,
+        "F_n(lambda) = (2 pi)^-1/2 int_lambda^inf (s - lambda)^n exp(-s^2/2) ds. \"exact\" is \
+         the solver's default (`ringpack::contact::integrals`); the fits are the raw printed \
+         formulas with their cut-offs: polynomial F_5/2 (seed 000 eq 11), polynomial F_2 \
+         (seed 000 eq 13), power law F_5/2 (seed 001 eq 21). rel = fit / exact - 1.\n"
+    )?;
+    let lambdas = [0.0, 0.5, 1.0, 1.5, 2.0, 2.2, 2.5, 3.0, 3.5];
+    let rows = integrals::fit_comparison_table(&lambdas);
+    writeln!(
+        md,
+        "| lambda | exact F5/2 | poly F5/2 (000 eq 11) | rel | power law F5/2 (001 eq 21) | rel | \
+         exact F2 | poly F2 (000 eq 13) | rel |"
+    )?;
+    writeln!(md, "|---|---|---|---|---|---|---|---|---|")?;
+    for r in &rows {
+        writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            r[0],
+            sig(r[1], 6),
+            sig(r[2], 6),
+            pct(r[2] / r[1] - 1.0),
+            sig(r[3], 6),
+            pct(r[3] / r[1] - 1.0),
+            sig(r[4], 6),
+            sig(r[5], 6),
+            pct(r[5] / r[4] - 1.0),
+        )?;
+    }
+    writeln!(md)?;
+
+    // Where they part: on the table above and on a fine grid.
+    let fine: Vec<f64> = (0..=400).map(|i| i as f64 * 0.01).collect();
+    let fine_rows = integrals::fit_comparison_table(&fine);
+    let say = |l: Option<f64>| l.map_or("nowhere on the grid".to_string(), |v| format!("{v:.2}"));
+    let fits = [
+        ("polynomial F5/2 (000 eq 11)", 1, 2),
+        ("power law F5/2 (001 eq 21)", 1, 3),
+        ("polynomial F2 (000 eq 13)", 4, 5),
+    ];
+    writeln!(md, "Where the fits part from the exact values:\n")?;
+    for (name, e, f) in fits {
+        let worst_low = fine_rows
+            .iter()
+            .filter(|r| r[0] <= 1.5)
+            .map(|r| (r[f] / r[e] - 1.0).abs())
+            .fold(0.0, f64::max);
+        let negative = fine_rows.iter().find(|r| r[f] < 0.0).map(|r| r[0]);
+        writeln!(
+            md,
+            "- {name}: largest error on [0, 1.5] {}; first error above 5 % at lambda = {} on \
+             the table, {} on a 0.01 grid; above 50 % from lambda = {} (0.01 grid){}.",
+            pct(worst_low),
+            say(first_departure(&rows, e, f, 0.05)),
+            say(first_departure(&fine_rows, e, f, 0.05)),
+            say(first_departure(&fine_rows, e, f, 0.5)),
+            negative.map_or(String::new(), |l| format!(
+                "; negative at lambda = {l:.2} on the grid"
+            )),
+        )?;
+    }
+    writeln!(
+        md,
+        "\nThe solver uses the exact integrals by default; the fits are options \
+         (`solver.asperity_model`) for reproducing the seeds. In the cases below the smallest \
+         lambda reached is reported with each run, so one can see whether the fits' range of \
+         validity matters there.\n"
+    )?;
+    Ok(())
+}
+
+// ---------------------------------------------------------------------------------------
+// 3. Seed 001: diesel
+// ---------------------------------------------------------------------------------------
+
+/// Seed 001 mid-stroke film ranges [um] (Fig. 14 text) and max friction power in the
+/// expansion stroke [kW, whole ring pack] (Fig. 13 text), by speed.
+const SEED001_FILM: [(f64, f64, f64); 3] =
+    [(800.0, 0.7, 1.5), (3000.0, 2.4, 2.6), (7000.0, 3.4, 4.0)];
+const SEED001_POWER_KW: [(f64, f64); 3] = [(800.0, 0.15), (3000.0, 1.23), (7000.0, 4.8)];
+
+/// The diesel's mid-stroke film against speed: (speed, summary film, mid-third min, max).
+type FilmPoint = (f64, f64, f64, f64);
+
+fn section_diesel(rn: &mut Runner, md: &mut String) -> Res<Vec<FilmPoint>> {
+    writeln!(
+        md,
+        "## 3. Seed 001: diesel-95x117 against speed and oil grade\n"
+    )?;
+    writeln!(
+        md,
+        "Full load, SAE 20W40 (seed 001 Table 4 Vogel constants). \"Mid-stroke film\" is the \
+         solver's summary (mean minimum film at the mid-strokes); the range is the smallest \
+         and largest minimum film over the middle third (60-120 deg past each dead centre) of \
+         all four strokes. Seed figures are for the top ring where the seed says so; its \
+         friction power is the whole pack, ours is the top ring only.\n"
+    )?;
+    writeln!(
+        md,
+        "| speed [rpm] | mid-stroke film [um] | middle-third film [um] | seed mid-stroke film [um] | \
+         peak friction [N] at [deg] | FMEP [kPa] | max friction power in expansion [W] at [deg] | \
+         friction power at 90 deg [W] | seed max power, whole pack [kW] | boundary share | \
+         min lambda | converged |"
+    )?;
+    writeln!(md, "|---|---|---|---|---|---|---|---|---|---|---|---|")?;
+    let mut points = Vec::new();
+    let mut at_4000 = None;
+    for speed in [800.0, 3000.0, 4000.0, 5000.0, 7000.0] {
+        let body = json!({
+            "preset": "diesel-95x117",
+            "operating": {"speed_rpm": speed, "oil": "sae20w40"},
+        });
+        let run = match rn.eval(&format!("diesel {speed} rpm sae20w40"), body) {
+            Ok(r) => r,
+            Err(e) => {
+                writeln!(md, "| {speed} | input error: {e} |||||||||||")?;
+                continue;
+            }
+        };
+        let s = run.resp.summary;
+        let tr = run.traces();
+        let (lo, hi) = min_max_where(tr, &tr.min_film_um, mid_third);
+        let (pmax, pat) = peak_abs_where(tr, &tr.friction_power_w, |c| c <= 180.0);
+        let p90 = at_crank(tr, &tr.friction_power_w, 90.0);
+        let seed_film = SEED001_FILM
+            .iter()
+            .find(|f| f.0 == speed)
+            .map_or("-".to_string(), |f| format!("{} - {}", f.1, f.2));
+        let seed_power = SEED001_POWER_KW
+            .iter()
+            .find(|f| f.0 == speed)
+            .map_or("-".to_string(), |f| format!("{}", f.1));
+        writeln!(
+            md,
+            "| {speed} | {} | {} - {} | {seed_film} | {} at {} | {} | {} at {} | {} | {seed_power} | {} | {} | {} |",
+            sig(s.mid_stroke_film_um, 3),
+            sig(lo, 3),
+            sig(hi, 3),
+            sig(s.peak_friction_n, 3),
+            s.peak_friction_crank_deg,
+            sig(s.fmep_kpa, 4),
+            sig(pmax.abs(), 3),
+            pat,
+            sig(p90.abs(), 3),
+            sig(s.boundary_friction_share, 3),
+            sig(s.min_lambda, 3),
+            yes_no(run.resp.diagnostics.converged),
+        )?;
+        points.push((speed, s.mid_stroke_film_um, lo, hi));
+        if speed == 4000.0 {
+            at_4000 = Some(s);
+        }
+    }
+    writeln!(md)?;
+
+    // Trends against the seed.
+    let film = |rpm: f64| points.iter().find(|p| p.0 == rpm).map(|p| p.1);
+    if let (Some(f800), Some(f7000)) = (film(800.0), film(7000.0)) {
+        let seed_mid = |lo: f64, hi: f64| 0.5 * (lo + hi);
+        writeln!(
+            md,
+            "- Film 7000 rpm / 800 rpm: ours {:.2}; the seed's {:.2} (mid-range values 3.7 / 1.1), \
+             between {:.2} and {:.2} over its ranges.",
+            f7000 / f800,
+            seed_mid(3.4, 4.0) / seed_mid(0.7, 1.5),
+            3.4 / 1.5,
+            4.0 / 0.7
+        )?;
+    }
+    let monotone = points.windows(2).all(|w| w[1].1 > w[0].1);
+    writeln!(
+        md,
+        "- Mid-stroke film grows with speed at every step of the sweep (seed 001: it does): {}.",
+        yes_no(monotone)
+    )?;
+    if let Some(s) = at_4000 {
+        let after = s.peak_friction_crank_deg > 0.0 && s.peak_friction_crank_deg < 30.0;
+        writeln!(
+            md,
+            "- At 4000 rpm our top-ring friction peaks at {} N at {} deg (seed: 42 N just after \
+             firing TDC). Peak just after firing TDC (0-30 deg): {}.",
+            sig(s.peak_friction_n, 3),
+            s.peak_friction_crank_deg,
+            yes_no(after)
+        )?;
+    }
+    writeln!(
+        md,
+        "- Seed 001 reports 190.5 N at TDC at 800 rpm for the whole pack (Fig. 12); our top ring \
+         alone is in the table above.\n"
+    )?;
+
+    // Oil grades at 5000 rpm.
+    writeln!(md, "### SAE 10W40 against SAE 20W40 at 5000 rpm\n")?;
+    writeln!(
+        md,
+        "| oil | mid-stroke film [um] | min film [um] at [deg] | FMEP [kPa] | hydrodynamic work [J/cycle] | \
+         asperity work [J/cycle] | peak viscous friction [N] | peak boundary friction [N] | converged |"
+    )?;
+    writeln!(md, "|---|---|---|---|---|---|---|---|---|")?;
+    let mut grade = Vec::new();
+    for oil in ["sae10w40", "sae20w40"] {
+        let body = json!({
+            "preset": "diesel-95x117",
+            "operating": {"speed_rpm": 5000.0, "oil": oil},
+        });
+        let run = match rn.eval(&format!("diesel 5000 rpm {oil}"), body) {
+            Ok(r) => r,
+            Err(e) => {
+                writeln!(md, "| {oil} | input error: {e} ||||||||")?;
+                continue;
+            }
+        };
+        let s = run.resp.summary;
+        let tr = run.traces();
+        let hyd = (1.0 - s.boundary_friction_share) * s.friction_work_j_per_cycle;
+        let asp = s.boundary_friction_share * s.friction_work_j_per_cycle;
+        let (pv, _) = peak_abs_where(tr, &tr.viscous_friction_n, |_| true);
+        let (pb, _) = peak_abs_where(tr, &tr.boundary_friction_n, |_| true);
+        writeln!(
+            md,
+            "| {oil} | {} | {} at {} | {} | {} | {} | {} | {} | {} |",
+            sig(s.mid_stroke_film_um, 3),
+            sig(s.min_film_um, 3),
+            s.min_film_crank_deg,
+            sig(s.fmep_kpa, 4),
+            sig(hyd, 4),
+            sig(asp, 3),
+            sig(pv.abs(), 3),
+            sig(pb.abs(), 3),
+            yes_no(run.resp.diagnostics.converged),
+        )?;
+        grade.push((s.mid_stroke_film_um, hyd, asp));
+    }
+    writeln!(md)?;
+    if let [g10, g20] = grade[..] {
+        writeln!(
+            md,
+            "Seed 001 (Figs. 15-18): SAE 20W40 gives a thicker film, more hydrodynamic friction \
+             and less asperity friction than SAE 10W40. Ours, 20W40 against 10W40:\n"
+        )?;
+        writeln!(
+            md,
+            "- thicker mid-stroke film: {} ({})",
+            yes_no(g20.0 > g10.0),
+            pct(rel(g20.0, g10.0))
+        )?;
+        writeln!(
+            md,
+            "- more hydrodynamic friction work: {} ({})",
+            yes_no(g20.1 > g10.1),
+            pct(rel(g20.1, g10.1))
+        )?;
+        let asp_change = if g10.2 > 0.0 {
+            pct(rel(g20.2, g10.2))
+        } else {
+            "no asperity work with either oil".to_string()
+        };
+        writeln!(
+            md,
+            "- less asperity friction work: {} ({asp_change})\n",
+            yes_no(g20.2 < g10.2)
+        )?;
+    }
+    Ok(points)
+}
+
+// ---------------------------------------------------------------------------------------
+// 4. Seed 002: marine two-stroke
+// ---------------------------------------------------------------------------------------
+
+fn section_marine(rn: &mut Runner, md: &mut String) -> Res<()> {
+    writeln!(md, "## 4. Seed 002: wolff-marine-2s at four loads\n")?;
+    let circumference = PI * MARINE_BORE_M;
+    writeln!(
+        md,
+        "Load points of seed 002 (Table 2 and text). \"Near TDC\" is within 30 deg of TDC. \
+         Forces per unit circumference are the ring's forces over pi x 580 mm = {:.4} m. The \
+         composite roughness is sqrt(0.10^2 + 0.22^2) = {:.3} um (liner 0.22 um, seed 002; \
+         ring 0.10 um assumed).\n",
+        circumference,
+        (0.10f64.powi(2) + 0.22f64.powi(2)).sqrt()
+    )?;
+    writeln!(
+        md,
+        "| load | speed [rpm] | scavenge [bar] | peak [bar] | min film near TDC [um] at [deg] | \
+         min lambda | peak contact friction near TDC [N/m] | peak hydrodynamic friction near TDC [N/m] | \
+         hydrodynamic at the min-film angle [N/m] | peak hydrodynamic friction, whole cycle [N/m] | \
+         FMEP [kPa] | friction power [kW] | converged |"
+    )?;
+    writeln!(md, "|---|---|---|---|---|---|---|---|---|---|---|---|---|")?;
+    let loads = [
+        (25, 66.0, 1.36, 83.0),
+        (50, 83.0, 2.14, 112.0),
+        (75, 95.0, 2.99, 141.0),
+        (100, 105.0, 3.85, 156.0),
+    ];
+    let near = |c: f64| from_tdc(c) <= 30.0;
+    let mut full = None;
+    for (load, speed, scav, peak) in loads {
+        let body = json!({
+            "preset": "wolff-marine-2s",
+            "operating": {
+                "speed_rpm": speed,
+                "intake_pressure_bar": scav,
+                "crankcase_pressure_bar": scav,
+                "peak_pressure_bar": peak,
+            },
+        });
+        let run = match rn.eval(&format!("marine {load} % load"), body) {
+            Ok(r) => r,
+            Err(e) => {
+                writeln!(
+                    md,
+                    "| {load} % | {speed} | {scav} | {peak} | rejected: {e} |||||||||"
+                )?;
+                continue;
+            }
+        };
+        let s = run.resp.summary;
+        let tr = run.traces();
+        let (hmin, hat) = min_where(tr, &tr.min_film_um, near);
+        let (fb, _) = peak_abs_where(tr, &tr.boundary_friction_n, near);
+        let (fv, _) = peak_abs_where(tr, &tr.viscous_friction_n, near);
+        let fv_at = at_crank(tr, &tr.viscous_friction_n, hat);
+        let (fv_all, _) = peak_abs_where(tr, &tr.viscous_friction_n, |_| true);
+        writeln!(
+            md,
+            "| {load} % | {speed} | {scav} | {peak} | {} at {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            sig(hmin, 3),
+            hat,
+            sig(s.min_lambda, 3),
+            sig(fb.abs() / circumference, 3),
+            sig(fv.abs() / circumference, 3),
+            sig(fv_at.abs() / circumference, 3),
+            sig(fv_all.abs() / circumference, 3),
+            sig(s.fmep_kpa, 4),
+            sig(s.friction_power_w * 1e-3, 3),
+            yes_no(run.resp.diagnostics.converged),
+        )?;
+        if load == 100 {
+            full = Some((hmin, fb.abs() / circumference, fv.abs() / circumference));
+        }
+    }
+    writeln!(md)?;
+    writeln!(
+        md,
+        "The scavenge-space (\"crankcase\") pressure follows the scavenge pressure of each load \
+         (the preset's note: below the piston is the scavenge space).\n"
+    )?;
+    if let Some((h, fb, fv)) = full {
+        writeln!(
+            md,
+            "At full load: minimum film near TDC {} um (seed: about 0.3 um, comparable to the \
+             0.22 um liner roughness); contact friction {} N/m against hydrodynamic {} N/m \
+             (seed: 4000-5000 N/m against about 50 N/m): contact is {} times hydrodynamic \
+             near TDC (seed: 80-100 times). Contact friction above hydrodynamic near TDC: {}; \
+             film near TDC within a factor 2 of the seed's 0.3 um: {}.\n",
+            sig(h, 3),
+            sig(fb, 3),
+            sig(fv, 3),
+            sig(fb / fv, 3),
+            yes_no(fb > fv),
+            yes_no(h > 0.15 && h < 0.6)
+        )?;
+    }
+    Ok(())
+}
+
+// ---------------------------------------------------------------------------------------
+// 5. Seed 000: SI engine
+// ---------------------------------------------------------------------------------------
+
+fn option_row(md: &mut String, name: &str, run: &Run, base: &Run) -> Res<()> {
+    let s = run.resp.summary;
+    let d = run.resp.diagnostics;
+    writeln!(
+        md,
+        "| {name} | {} | {} | {} at {} | {} | {} at {} | {} | {} | {} | {} |",
+        sig(s.fmep_kpa, 4),
+        pct(rel(s.fmep_kpa, base.resp.summary.fmep_kpa)),
+        sig(s.min_film_um, 4),
+        s.min_film_crank_deg,
+        sig(s.min_lambda, 3),
+        sig(s.peak_friction_n, 4),
+        s.peak_friction_crank_deg,
+        sig(s.boundary_friction_share, 3),
+        sig(s.max_film_pressure_bar, 4),
+        sig(d.max_mass_balance_residual, 2),
+        yes_no(d.converged),
+    )?;
+    Ok(())
+}
+
+fn section_turnbull(rn: &mut Runner, md: &mut String, base: &Run) -> Res<()> {
+    writeln!(md, "## 5. Seed 000: turnbull2021-si at its defaults\n")?;
+    let s = base.resp.summary;
+    writeln!(
+        md,
+        "3000 rpm, full load, the seed 000 Table 1 lubricant; JFO cavitation, exact \
+         Greenwood-Tripp integrals, crank step 1 deg, 61 nodes.\n"
+    )?;
+    writeln!(
+        md,
+        "- minimum film {} um at {} deg (lambda = {})",
+        sig(s.min_film_um, 4),
+        s.min_film_crank_deg,
+        sig(s.min_lambda, 3)
+    )?;
+    writeln!(
+        md,
+        "- friction peak {} N at {} deg",
+        sig(s.peak_friction_n, 4),
+        s.peak_friction_crank_deg
+    )?;
+    writeln!(
+        md,
+        "- FMEP {} kPa; cycle-mean friction power {} W; friction work {} J/cycle",
+        sig(s.fmep_kpa, 4),
+        sig(s.friction_power_w, 4),
+        sig(s.friction_work_j_per_cycle, 4)
+    )?;
+    writeln!(
+        md,
+        "- boundary share of the friction work {} %; largest asperity pressure {} MPa; largest \
+         film pressure {} bar; mid-stroke film {} um\n",
+        sig(s.boundary_friction_share * 100.0, 3),
+        sig(s.max_asperity_pressure_mpa, 3),
+        sig(s.max_film_pressure_bar, 4),
+        sig(s.mid_stroke_film_um, 3)
+    )?;
+
+    let header = "| option | FMEP [kPa] | vs default | min film [um] at [deg] | min lambda | \
+                  peak friction [N] at [deg] | boundary share | max film pressure [bar] | \
+                  film mass-balance residual | converged |";
+    writeln!(md, "### Cavitation options (`solver.cavitation`)\n")?;
+    writeln!(md, "{header}\n|---|---|---|---|---|---|---|---|---|---|")?;
+    option_row(md, "jfo (default)", base, base)?;
+    for cav in ["reynolds", "half_sommerfeld"] {
+        let body = json!({"preset": "turnbull2021-si", "solver": {"cavitation": cav}});
+        match rn.eval(&format!("turnbull cavitation {cav}"), body) {
+            Ok(r) => option_row(md, cav, &r, base)?,
+            Err(e) => writeln!(md, "| {cav} | input error: {e} |||||||||")?,
+        }
+    }
+    writeln!(
+        md,
+        "\nJFO conserves mass through film rupture and reformation; Reynolds (Swift-Stieber) and \
+         half-Sommerfeld (seed 003) do not in general, so their film mass-balance residual is \
+         not a measure of solver accuracy. A run that is not converged is listed with its \
+         failed steps in the appendix.\n"
+    )?;
+    writeln!(md, "### Asperity options (`solver.asperity_model`)\n")?;
+    writeln!(md, "{header}\n|---|---|---|---|---|---|---|---|---|---|")?;
+    option_row(md, "exact (default)", base, base)?;
+    for model in ["polynomial", "power_law"] {
+        let body = json!({"preset": "turnbull2021-si", "solver": {"asperity_model": model}});
+        match rn.eval(&format!("turnbull asperity {model}"), body) {
+            Ok(r) => option_row(md, model, &r, base)?,
+            Err(e) => writeln!(md, "| {model} | input error: {e} |||||||||")?,
+        }
+    }
+    let l = s.min_lambda;
+    let row = integrals::fit_comparison_table(&[l])[0];
+    writeln!(
+        md,
+        "\nAt the smallest lambda of the default run, {}, the fits' errors against the exact \
+         integrals are: polynomial F5/2 {}, power law F5/2 {}, polynomial F2 {} (with \
+         `power_law` the contact area F2 stays exact: seed 001 gives no fit for it).\n",
+        sig(l, 3),
+        pct(row[2] / row[1] - 1.0),
+        pct(row[3] / row[1] - 1.0),
+        pct(row[5] / row[4] - 1.0),
+    )?;
+    Ok(())
+}
+
+// ---------------------------------------------------------------------------------------
+// 6. Plots
+// ---------------------------------------------------------------------------------------
+
+/// A named line.
+struct Line<'a> {
+    name: &'a str,
+    x: &'a [f64],
+    y: &'a [f64],
+    color: RGBColor,
+    /// Dashed (drawn over a solid line it equals, so both stay visible).
+    dashed: bool,
+}
+
+/// Draw `lines` into a chart with any y coordinate, with a legend.
+fn draw_lines<'a, Y: Ranged<ValueType = f64>>(
+    chart: &mut ChartContext<'a, SVGBackend<'a>, Cartesian2d<RangedCoordf64, Y>>,
+    lines: &[Line<'_>],
+) -> Res<()> {
+    for l in lines {
+        let color = l.color;
+        let points = l.x.iter().zip(l.y).map(|(&x, &y)| (x, y));
+        let series = if l.dashed {
+            chart.draw_series(DashedLineSeries::new(points, 6, 4, color.stroke_width(2)))?
+        } else {
+            chart.draw_series(LineSeries::new(points, color.stroke_width(2)))?
+        };
+        series.label(l.name).legend(move |(x, y)| {
+            PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+        });
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()?;
+    Ok(())
+}
+
+/// A linear-axes line plot over the cycle.
+fn cycle_plot(path: &Path, title: &str, y_desc: &str, cycle: f64, lines: &[Line<'_>]) -> Res<()> {
+    let (lo, hi) = lines
+        .iter()
+        .flat_map(|l| l.y.iter())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
+    let pad = 0.05 * (hi - lo).max(1e-9);
+    let root = SVGBackend::new(path, (800, 400)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 18))
+        .margin(10)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(0.0..cycle, (lo - pad)..(hi + pad))?;
+    chart
+        .configure_mesh()
+        .x_desc("crank angle [deg] (0 = TDC)")
+        .y_desc(y_desc)
+        .x_labels(cycle as usize / 90 + 1)
+        .x_label_formatter(&|v| format!("{v:.0}"))
+        .light_line_style(WHITE)
+        .draw()?;
+    draw_lines(&mut chart, lines)?;
+    root.present()?;
+    Ok(())
+}
+
+/// The minimum film over the cycle, log axis.
+fn film_plot(path: &Path, title: &str, cycle: f64, tr: &TracesOut) -> Res<()> {
+    let (lo, hi) = tr
+        .min_film_um
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
+    let root = SVGBackend::new(path, (800, 400)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 18))
+        .margin(10)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(0.0..cycle, ((lo * 0.7).max(1e-3)..(hi * 1.4)).log_scale())?;
+    chart
+        .configure_mesh()
+        .x_desc("crank angle [deg] (0 = TDC)")
+        .y_desc("minimum film [um] (log)")
+        .x_labels(cycle as usize / 90 + 1)
+        .x_label_formatter(&|v| format!("{v:.0}"))
+        .light_line_style(WHITE)
+        .draw()?;
+    draw_lines(
+        &mut chart,
+        &[Line {
+            name: "minimum film",
+            x: &tr.crank_deg,
+            y: &tr.min_film_um,
+            color: BLUE,
+            dashed: false,
+        }],
+    )?;
+    root.present()?;
+    Ok(())
+}
+
+/// The three cycle plots of one preset; returns the markdown that embeds them.
+fn preset_plots(img: &Path, preset: &str, run: &Run) -> Res<String> {
+    let tr = run.traces();
+    let cycle = cycle_deg(preset);
+    let film = format!("{preset}-film.svg");
+    let friction = format!("{preset}-friction.svg");
+    let pressure = format!("{preset}-pressure.svg");
+    film_plot(
+        &img.join(&film),
+        &format!("{preset}: minimum film"),
+        cycle,
+        tr,
+    )?;
+    cycle_plot(
+        &img.join(&friction),
+        &format!("{preset}: friction on the ring (+ toward the head)"),
+        "friction [N]",
+        cycle,
+        &[
+            Line {
+                name: "total",
+                dashed: false,
+                x: &tr.crank_deg,
+                y: &tr.friction_n,
+                color: BLACK,
+            },
+            Line {
+                name: "viscous",
+                dashed: false,
+                x: &tr.crank_deg,
+                y: &tr.viscous_friction_n,
+                color: BLUE,
+            },
+            Line {
+                name: "boundary",
+                dashed: false,
+                x: &tr.crank_deg,
+                y: &tr.boundary_friction_n,
+                color: RED,
+            },
+        ],
+    )?;
+    cycle_plot(
+        &img.join(&pressure),
+        &format!("{preset}: gas pressures"),
+        "pressure [bar]",
+        cycle,
+        &[
+            Line {
+                name: "cylinder",
+                dashed: false,
+                x: &tr.crank_deg,
+                y: &tr.cylinder_pressure_bar,
+                color: RED,
+            },
+            Line {
+                name: "behind the ring (back pressure)",
+                dashed: true,
+                x: &tr.crank_deg,
+                y: &tr.back_pressure_bar,
+                color: GREEN,
+            },
+            Line {
+                name: "below the ring",
+                dashed: false,
+                x: &tr.crank_deg,
+                y: &tr.below_ring_pressure_bar,
+                color: BLUE,
+            },
+        ],
+    )?;
+    Ok(format!(
+        "### {preset}\n\n![{preset} minimum film](img/{film})\n\n\
+         ![{preset} friction](img/{friction})\n\n![{preset} pressures](img/{pressure})\n"
+    ))
+}
+
+/// The diesel's mid-stroke film against speed, with the seed's ranges.
+fn speed_plot(path: &Path, points: &[FilmPoint]) -> Res<()> {
+    let y_hi = points
+        .iter()
+        .map(|p| p.3)
+        .chain(SEED001_FILM.iter().map(|f| f.2))
+        .fold(0.0, f64::max)
+        * 1.1;
+    let root = SVGBackend::new(path, (800, 400)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(
+            "diesel-95x117, SAE 20W40: mid-stroke film against speed",
+            ("sans-serif", 18),
+        )
+        .margin(10)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(0.0..7600.0, 0.0..y_hi)?;
+    chart
+        .configure_mesh()
+        .x_desc("engine speed [rpm]")
+        .y_desc("film [um]")
+        .x_label_formatter(&|v| format!("{v:.0}"))
+        .y_label_formatter(&|v| format!("{v:.0}"))
+        .light_line_style(WHITE)
+        .draw()?;
+    let ours = BLUE;
+    chart
+        .draw_series(LineSeries::new(
+            points.iter().map(|p| (p.0, p.1)),
+            ours.stroke_width(2),
+        ))?
+        .label("ours: mid-stroke film (summary)")
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], ours.stroke_width(2)));
+    chart.draw_series(
+        points
+            .iter()
+            .map(|p| Circle::new((p.0, p.1), 4, ours.filled())),
+    )?;
+    let band = RGBColor(100, 150, 255);
+    chart
+        .draw_series(points.iter().map(|p| {
+            PathElement::new(
+                vec![(p.0 - 60.0, p.2), (p.0 - 60.0, p.3)],
+                band.stroke_width(3),
+            )
+        }))?
+        .label("ours: min film over the middle third of the strokes")
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], band.stroke_width(3)));
+    let seed = RED;
+    chart
+        .draw_series(SEED001_FILM.iter().map(|f| {
+            PathElement::new(
+                vec![(f.0 + 60.0, f.1), (f.0 + 60.0, f.2)],
+                seed.stroke_width(5),
+            )
+        }))?
+        .label("seed 001: mid-stroke film range (top ring)")
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], seed.stroke_width(5)));
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::UpperLeft)
+        .draw()?;
+    root.present()?;
+    Ok(())
+}
+
+fn section_plots(
+    md: &mut String,
+    img: &Path,
+    defaults: &[(&'static str, Run)],
+    points: &[FilmPoint],
+) -> Res<()> {
+    writeln!(md, "## 6. Plots\n")?;
+    writeln!(
+        md,
+        "Each preset at its defaults (crank step 1 deg, 61 nodes). Friction is the force of the \
+         liner on the ring, + toward the head; the film is the minimum film across the ring \
+         face.\n"
+    )?;
+    for (preset, run) in defaults {
+        let text = preset_plots(img, preset, run)?;
+        writeln!(md, "{text}")?;
+    }
+    writeln!(
+        md,
+        "Smoothness of the viscous friction (mean |second difference| per step, \
+         40-130 deg of the expansion stroke against 220-310 deg of the next stroke, whose \
+         pressures are low): a ratio far above 1 is the saw-tooth visible in the friction \
+         plots, probably the film's boundaries (rupture or inlet meniscus) moving from node to \
+         node under the high gas load: a grid artefact of a few per cent of the viscous \
+         friction, not physics.\n"
+    )?;
+    writeln!(
+        md,
+        "| preset | expansion 40-130 deg [N] | 220-310 deg [N] | ratio |"
+    )?;
+    writeln!(md, "|---|---|---|---|")?;
+    for (preset, run) in defaults {
+        let tr = run.traces();
+        let v = &tr.viscous_friction_n;
+        let rough = |lo: f64, hi: f64| {
+            let d: Vec<f64> = (1..v.len() - 1)
+                .filter(|&i| tr.crank_deg[i] >= lo && tr.crank_deg[i] <= hi)
+                .map(|i| (v[i + 1] - 2.0 * v[i] + v[i - 1]).abs())
+                .collect();
+            d.iter().sum::<f64>() / d.len().max(1) as f64
+        };
+        let (a, b) = (rough(40.0, 130.0), rough(220.0, 310.0));
+        writeln!(
+            md,
+            "| {preset} | {} | {} | {} |",
+            sig(a, 3),
+            sig(b, 3),
+            sig(a / b, 3)
+        )?;
+    }
+    writeln!(md)?;
+    speed_plot(&img.join("diesel-film-vs-speed.svg"), points)?;
+    writeln!(
+        md,
+        "### diesel-95x117: mid-stroke film against speed\n\n\
+         Ours (blue, with the middle-third range drawn just left of each point) against seed \
+         001's ranges (red, just right of 800, 3000 and 7000 rpm).\n\n\
+         ![diesel film against speed](img/diesel-film-vs-speed.svg)\n"
+    )?;
+    Ok(())
+}
+
+// ---------------------------------------------------------------------------------------
+// 7. How to read this
+// ---------------------------------------------------------------------------------------
+
+fn section_reading(md: &mut String) -> Res<()> {
+    writeln!(md, "## 7. How to read this: what differs and why\n")?;
+    let points = [
+        "The solver is 1D axisymmetric here (fidelity `1d`): one film across the ring face, the \
+         same all around the bore; no bore distortion, ring conformability or end-gap effects \
+         on the film.",
+        "The inlet is fully flooded unless `operating.oil_supply_um` is given. A real top ring \
+         runs on the oil the rings below leave on the liner (seed 001's AVL Excite model tracks \
+         oil transport; seed 003 discusses starvation), and a starved inlet thins the film, \
+         most of all at high speed and in mid-stroke. Fully flooded films are an upper bound: \
+         this is the first suspect for our diesel mid-stroke films being well above seed \
+         001's, and for the ratio 7000/800 rpm.",
+        "The film near the dead centres is first order in the crank step (section 1): the \
+         default 1 deg step overstates the minimum film there by the percentage in the \
+         crank-step order table. FMEP is insensitive to it.",
+        "The gas below and behind the ring follows the uncoupled rule: the back pressure is \
+         the cylinder pressure and the below-ring pressure a fixed fraction of the cylinder's \
+         excess over the crankcase (`operating.below_ring_pressure_fraction`), not the \
+         labyrinth gas-flow model of seed 002 or 001's ring-pack flow. The load on the film \
+         near firing TDC, hence the minimum film there, depends directly on it.",
+        "No ring twist, no axial motion or flutter in the groove: the ring face is always \
+         square to the liner and the back pressure always acts.",
+        "Cylinder pressure comes from a single-zone Wiebe model calibrated to a peak; the seeds \
+         show measured or simulated curves without numbers. Liner temperatures, ring tension, \
+         crown height and some roughnesses are assumed where the seeds give none (the notes \
+         below, also `ringpack presets`).",
+        "Seed 001's friction power and its 190.5 N peak are for the whole pack (top, second and \
+         oil ring); ours is the top ring alone. Seed 001's film figures are of the top ring.",
+        "Seed 002 reports forces per unit circumference; ours are divided by pi x bore. Its \
+         'contact' friction is the asperity (boundary) friction, its 'hydrodynamic' the \
+         viscous shear.",
+    ];
+    for p in points {
+        writeln!(md, "- {p}")?;
+    }
+    writeln!(md, "\n### Preset notes (`ringpack presets`)\n")?;
+    for p in ringpack::presets::all() {
+        writeln!(md, "**{}** ({}):\n", p.name, p.source)?;
+        for n in p.notes {
+            writeln!(md, "- {n}")?;
+        }
+        writeln!(md)?;
+    }
+    Ok(())
+}
+
+// ---------------------------------------------------------------------------------------
+// Appendix: diagnostics of every run
+// ---------------------------------------------------------------------------------------
+
+fn section_diagnostics(md: &mut String, rn: &Runner, total_s: f64) -> Res<()> {
+    writeln!(md, "## Appendix: diagnostics of every run\n")?;
+    let flagged = rn.flagged();
+    if flagged.is_empty() {
+        writeln!(
+            md,
+            "Every run converged (all steps converged and the cycle became periodic).\n"
+        )?;
+    } else {
+        writeln!(md, "**Runs whose diagnostics flag a problem:**\n")?;
+        for r in flagged {
+            writeln!(md, "- {}", r.label)?;
+        }
+        writeln!(md)?;
+    }
+    writeln!(
+        md,
+        "| run | converged | cycles | periodicity residual | failed steps | fallback steps | \
+         mass-balance residual | load residual | Newton its / step | wall [s] |"
+    )?;
+    writeln!(md, "|---|---|---|---|---|---|---|---|---|---|")?;
+    for r in &rn.log {
+        match &r.outcome {
+            Ok(d) => writeln!(
+                md,
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {:.2} | {:.2} |",
+                r.label,
+                yes_no(d.converged),
+                d.cycles,
+                sig(d.periodicity_residual, 2),
+                d.failed_steps,
+                d.fallback_steps,
+                sig(d.max_mass_balance_residual, 2),
+                sig(d.max_load_residual, 2),
+                d.mean_newton_iterations_per_step,
+                r.wall_s
+            )?,
+            Err(e) => writeln!(md, "| {} | input error: {e} ||||||||| ", r.label)?,
+        }
+    }
+    writeln!(
+        md,
+        "\n{} runs, {:.1} s in all on this machine (single thread).",
+        rn.log.len(),
+        total_s
+    )?;
+    Ok(())
+}
+
+// ---------------------------------------------------------------------------------------
+
+fn main() -> Res<()> {
+    let t0 = Instant::now();
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let docs = root.join("docs");
+    let img = docs.join("img");
+    std::fs::create_dir_all(&img)?;
+
+    let mut rn = Runner::default();
+    let mut md = String::new();
+    writeln!(md, "# ringpack: validation\n")?;
+    writeln!(
+        md,
+        "> Generated by `cargo run --release --example validation` (examples/validation.rs). \
+         Do not edit by hand: change the example and rerun it.\n"
+    )?;
+    writeln!(
+        md,
+        "Every figure below is computed by that run through the public JSON interface \
+         (`ringpack::report::evaluate`, the same path as `ringpack eval` and the service). The \
+         seeds' figures are quoted beside ours; see section 7 for why they differ.\n"
+    )?;
+
+    eprintln!("1. convergence");
+    let defaults = section_convergence(&mut rn, &mut md)?;
+    section_step_order(&mut rn, &mut md, &defaults)?;
+    eprintln!("2. Greenwood-Tripp");
+    section_greenwood_tripp(&mut md)?;
+    eprintln!("3. diesel");
+    let points = section_diesel(&mut rn, &mut md)?;
+    eprintln!("4. marine");
+    section_marine(&mut rn, &mut md)?;
+    eprintln!("5. turnbull");
+    if let Some((_, base)) = defaults.iter().find(|(p, _)| *p == "turnbull2021-si") {
+        section_turnbull(&mut rn, &mut md, base)?;
+    }
+    eprintln!("6. plots");
+    section_plots(&mut md, &img, &defaults, &points)?;
+    section_reading(&mut md)?;
+    section_diagnostics(&mut md, &rn, t0.elapsed().as_secs_f64())?;
+
+    std::fs::write(docs.join("validation.md"), md)?;
+    eprintln!(
+        "wrote docs/validation.md and docs/img/*.svg in {:.1} s",
+        t0.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
