@@ -182,7 +182,7 @@ fn bench_cycle(c: &mut Criterion) {
     // firing TDC), warm-started from the march of the preceding steps.
     for (name, k) in [
         ("single step, mid-stroke (450 deg)", 450usize),
-        ("single step, firing TDC (362 deg)", 362usize),
+        ("single step, gas-exchange TDC (362 deg)", 362usize),
     ] {
         let mut setup = StepSetup::new(case.clone());
         setup.march_to(k);
