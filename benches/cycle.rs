@@ -6,14 +6,11 @@
 //! `docs/performance.md`.
 
 use criterion::{black_box, criterion_group, criterion_main, BatchSize, Criterion};
-use ringpack::contact::{composite_modulus, GreenwoodTripp, Roughness};
-use ringpack::cycle::gas_rule;
+use ringpack::contact::GreenwoodTripp;
 use ringpack::cycle::load_balance::solve_step;
-use ringpack::film::{
-    FilmGrid, FilmSettings, FilmSolver, FilmState, FlowRoughness, StepConditions,
-};
+use ringpack::cycle::{contact_law, film_solver, gas_rule, time_grid, TimeGrid};
+use ringpack::film::{FilmSolver, FilmState, StepConditions};
 use ringpack::model::Case;
-use std::f64::consts::PI;
 use std::time::Duration;
 
 /// The default case, `{}` resolved as the service and the CLI resolve it.
@@ -39,42 +36,16 @@ impl StepSetup {
     fn new(case: Case) -> Self {
         let geo = &case.geometry;
         let set = &case.solver;
-        let n_steps = ((geo.strokes.cycle_deg() / set.crank_step_deg).round() as usize).max(8);
-        let step_deg = geo.strokes.cycle_deg() / n_steps as f64;
-        let omega = case.speed_rpm * 2.0 * PI / 60.0;
-        let dt = step_deg.to_radians() / omega;
+        let TimeGrid {
+            step_deg,
+            omega,
+            dt,
+            ..
+        } = time_grid(&case);
         let sigma = case.surfaces.sigma();
-        let gt = GreenwoodTripp::new(
-            Roughness {
-                sigma_m: sigma,
-                xi_kappa_sigma: case.surfaces.xi_kappa_sigma,
-                sigma_over_kappa: case.surfaces.sigma_over_kappa,
-            },
-            composite_modulus(
-                case.surfaces.ring_modulus_pa,
-                case.surfaces.ring_poisson,
-                case.surfaces.liner_modulus_pa,
-                case.surfaces.liner_poisson,
-            ),
-            set.asperity_model,
-        );
-        let profile = case.profile;
-        let grid = FilmGrid::new(set.axial_nodes, profile.x_min(), profile.x_max(), |x| {
-            profile.height(x)
-        });
-        let n = grid.len();
-        let solver = FilmSolver::new(
-            grid,
-            FilmSettings {
-                cavitation: set.cavitation,
-                max_iterations: set.film_max_iterations,
-                tolerance: set.film_tolerance,
-            },
-            FlowRoughness {
-                sigma_m: sigma,
-                shear_flow_weight: case.surfaces.shear_flow_weight(),
-            },
-        );
+        let gt = contact_law(&case);
+        let solver = film_solver(&case);
+        let n = solver.grid().len();
         let p0 = case.cylinder_pressure.at(0.0);
         let state = FilmState::flooded(n, p0, 2.0 * sigma);
         let oil = case

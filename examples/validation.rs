@@ -306,14 +306,17 @@ fn section_convergence(rn: &mut Runner, md: &mut String) -> Res<Vec<(&'static st
                     let pass = df.abs() < CONVERGENCE_TOLERANCE
                         && dh.abs() < CONVERGENCE_TOLERANCE
                         && d.converged;
+                    // The criterion is the row that halves the step and doubles the
+                    // nodes together; the one-factor rows show each part's share.
+                    let criterion_row = step == 0.5 && nodes == 121;
                     let at = format!("step {step} deg, {nodes} nodes");
-                    if df.abs() > worst_fmep.0.abs() {
+                    if criterion_row {
                         worst_fmep = (df, at.clone());
-                    }
-                    if dh.abs() > worst_film.0.abs() {
                         worst_film = (dh, at);
                     }
-                    let verdict = if pass {
+                    let verdict = if !criterion_row {
+                        format!("(one factor: {} / {})", pct(df), pct(dh))
+                    } else if pass {
                         "PASS".to_string()
                     } else if !d.converged {
                         format!("**FAIL** (not converged; {} / {})", pct(df), pct(dh))
@@ -351,7 +354,7 @@ fn section_convergence(rn: &mut Runner, md: &mut String) -> Res<Vec<(&'static st
     };
     writeln!(
         md,
-        "Summary (largest change of each quantity over the refined runs):\n"
+        "Summary (the criterion row: step halved and nodes doubled together):\n"
     )?;
     for (preset, converged, wf, wh) in &verdicts {
         writeln!(
@@ -1275,9 +1278,10 @@ fn section_reading(md: &mut String) -> Res<()> {
          most of all at high speed and in mid-stroke. Fully flooded films are an upper bound: \
          this is the first suspect for our diesel mid-stroke films being well above seed \
          001's, and for the ratio 7000/800 rpm.",
-        "The film near the dead centres is first order in the crank step (section 1): the \
-         default 1 deg step overstates the minimum film there by the percentage in the \
-         crank-step order table. FMEP is insensitive to it.",
+        "The film near the dead centres carries the time-discretisation error of the crank \
+         step (section 1; the storage term is BDF2): the crank-step order table gives the \
+         observed order and how far the default step is from the limit there. FMEP is \
+         insensitive to it.",
         "The gas below and behind the ring follows the uncoupled rule: the back pressure is \
          the cylinder pressure and the below-ring pressure a fixed fraction of the cylinder's \
          excess over the crankcase (`operating.below_ring_pressure_fraction`), not the \

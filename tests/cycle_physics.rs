@@ -24,31 +24,31 @@ fn jfo_film_mass_balance_holds_at_every_step_for_every_preset() {
     }
 }
 
-/// Resolution study at the defaults. FMEP meets the 1 % criterion. The minimum
-/// film near firing TDC converges at first order in the crank step (backward Euler
-/// in the squeeze term): halving the step moves it by about 2 % on this preset, so
-/// the bound asserted here is what the current scheme achieves (2.5 %); a
-/// second-order time integrator is the open item that brings it under 1 %
-/// (docs/validation.md, convergence table).
+/// Resolution study at the defaults of each preset (DESIGN, Verification 3):
+/// halving the crank step and doubling the nodes across the face together change
+/// FMEP and the minimum film by under 1 %. (The storage term is BDF2; with
+/// backward Euler the minimum film near TDC moved by 2-4.5 % per halving.)
 #[test]
-fn halving_the_step_and_doubling_the_nodes_converges() {
-    let base = run("{}");
-    let fine = run(r#"{"solver":{"crank_step_deg":0.5,"axial_nodes":121}}"#);
-    let nodes = run(r#"{"solver":{"axial_nodes":121}}"#);
-    let d_fmep = (fine.summary.fmep_kpa / base.summary.fmep_kpa - 1.0).abs();
-    let d_film = (fine.summary.min_film_um / base.summary.min_film_um - 1.0).abs();
-    let d_film_nodes = (nodes.summary.min_film_um / base.summary.min_film_um - 1.0).abs();
-    assert!(d_fmep < 0.01, "FMEP changed by {:.3} %", 100.0 * d_fmep);
-    assert!(
-        d_film_nodes < 0.01,
-        "min film changed by {:.3} % with the mesh",
-        100.0 * d_film_nodes
-    );
-    assert!(
-        d_film < 0.025,
-        "min film changed by {:.3} %",
-        100.0 * d_film
-    );
+fn halving_the_step_and_doubling_the_nodes_moves_fmep_and_film_under_one_percent() {
+    for p in ringpack::presets::PRESET_NAMES {
+        let base = run(&format!(r#"{{"preset":"{p}"}}"#));
+        let fine = run(&format!(
+            r#"{{"preset":"{p}","solver":{{"crank_step_deg":0.5,"axial_nodes":121}}}}"#
+        ));
+        assert!(fine.diagnostics.converged, "{p}: {:?}", fine.diagnostics);
+        let d_fmep = (fine.summary.fmep_kpa / base.summary.fmep_kpa - 1.0).abs();
+        let d_film = (fine.summary.min_film_um / base.summary.min_film_um - 1.0).abs();
+        assert!(
+            d_fmep < 0.01,
+            "{p}: FMEP changed by {:.3} %",
+            100.0 * d_fmep
+        );
+        assert!(
+            d_film < 0.01,
+            "{p}: min film changed by {:.3} %",
+            100.0 * d_film
+        );
+    }
 }
 
 #[test]

@@ -5,7 +5,7 @@
 //! position give the sliding speed and the oil state; the gas rule gives the edge
 //! and back pressures; the film and the load balance
 //! (p_e + p_back) b = W_h + W_a are solved together, implicit in the squeeze
-//! (backward Euler) and in the film history (JFO); then friction, power and the
+//! (BDF2) and in the film history (JFO); then friction, power and the
 //! film mass balance are recorded. Cycles repeat until the film trace and FMEP
 //! change by less than the periodicity tolerance.
 //!
@@ -151,58 +151,107 @@ impl Asperities for GtLaw<'_> {
     }
 }
 
-/// Run the coupled cycle of `case` to a periodic solution.
-pub fn run(case: &Case) -> CycleResult {
-    let geo = &case.geometry;
-    let set = &case.solver;
-    let cycle_deg = geo.strokes.cycle_deg();
-    let n_steps = ((cycle_deg / set.crank_step_deg).round() as usize).max(8);
+/// The time grid of a case: the cycle cut into whole crank steps.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TimeGrid {
+    /// Steps per cycle.
+    pub n_steps: usize,
+    /// Crank step actually used [deg].
+    pub step_deg: f64,
+    /// Crank angular speed [rad/s].
+    pub omega: f64,
+    /// Time step [s].
+    pub dt: f64,
+}
+
+/// The time grid of `case` (at least 8 steps per cycle).
+pub fn time_grid(case: &Case) -> TimeGrid {
+    let cycle_deg = case.geometry.strokes.cycle_deg();
+    let n_steps = ((cycle_deg / case.solver.crank_step_deg).round() as usize).max(8);
     let step_deg = cycle_deg / n_steps as f64;
     let omega = case.speed_rpm * 2.0 * PI / 60.0;
-    let dt = step_deg.to_radians() / omega;
-    let b = case.profile.axial_height_m;
-    let bore = geo.bore_m;
-    let face_length = case.ring.face_length(bore);
-    let p_e = case.ring.elastic_pressure(bore);
-    let sigma = case.surfaces.sigma();
-    let gt = GreenwoodTripp::new(
+    TimeGrid {
+        n_steps,
+        step_deg,
+        omega,
+        dt: step_deg.to_radians() / omega,
+    }
+}
+
+/// The Greenwood-Tripp law of the case's surface pair (seed 000 eq 10-13).
+pub fn contact_law(case: &Case) -> GreenwoodTripp {
+    let sf = &case.surfaces;
+    GreenwoodTripp::new(
         Roughness {
-            sigma_m: sigma,
-            xi_kappa_sigma: case.surfaces.xi_kappa_sigma,
-            sigma_over_kappa: case.surfaces.sigma_over_kappa,
+            sigma_m: sf.sigma(),
+            xi_kappa_sigma: sf.xi_kappa_sigma,
+            sigma_over_kappa: sf.sigma_over_kappa,
         },
         crate::contact::composite_modulus(
-            case.surfaces.ring_modulus_pa,
-            case.surfaces.ring_poisson,
-            case.surfaces.liner_modulus_pa,
-            case.surfaces.liner_poisson,
+            sf.ring_modulus_pa,
+            sf.ring_poisson,
+            sf.liner_modulus_pa,
+            sf.liner_poisson,
         ),
-        set.asperity_model,
-    );
+        case.solver.asperity_model,
+    )
+}
+
+/// The film solver of the case: the grid over the ring face, the solver settings
+/// and the flow-factor roughness.
+pub fn film_solver(case: &Case) -> FilmSolver {
+    let set = &case.solver;
     let profile = case.profile;
     let grid = FilmGrid::new(set.axial_nodes, profile.x_min(), profile.x_max(), |x| {
         profile.height(x)
     });
-    let n = grid.len();
-    let rough = FlowRoughness {
-        sigma_m: sigma,
-        shear_flow_weight: case.surfaces.shear_flow_weight(),
-    };
-    let mut solver = FilmSolver::new(
+    FilmSolver::new(
         grid,
         FilmSettings {
             cavitation: set.cavitation,
             max_iterations: set.film_max_iterations,
             tolerance: set.film_tolerance,
         },
-        rough,
-    );
+        FlowRoughness {
+            sigma_m: case.surfaces.sigma(),
+            shear_flow_weight: case.surfaces.shear_flow_weight(),
+        },
+    )
+}
+
+/// Run the coupled cycle of `case` to a periodic solution.
+pub fn run(case: &Case) -> CycleResult {
+    let geo = &case.geometry;
+    let set = &case.solver;
+    let TimeGrid {
+        n_steps,
+        step_deg,
+        omega,
+        dt,
+    } = time_grid(case);
+    let b = case.profile.axial_height_m;
+    let bore = geo.bore_m;
+    let face_length = case.ring.face_length(bore);
+    let p_e = case.ring.elastic_pressure(bore);
+    let sigma = case.surfaces.sigma();
+    let gt = contact_law(case);
+    let mut solver = film_solver(case);
+    let n = solver.grid().len();
     let stroke = geo.stroke_m();
 
     let p0 = case.cylinder_pressure.at(0.0);
     let mut state = FilmState::flooded(n, p0, 2.0 * sigma);
-    let mut mass_prev = vec![0.0; n];
+    // Time scheme: BDF2 for the storage (squeeze and film content) term,
+    // d M/dt ~ (3 M^n - 4 M^(n-1) + M^(n-2)) / (2 dt) = (M^n - M_hist) / dt_eff with
+    // M_hist = (4 M^(n-1) - M^(n-2)) / 3 and dt_eff = 2 dt / 3, so the film solver
+    // sees the backward-Euler form it is written for. Second order (the minimum film
+    // near TDC converged only at first order with backward Euler); the first step
+    // of the march, without two past levels, is backward Euler.
+    let mut mass_prev = vec![0.0; n]; // M^(n-1)
+    let mut mass_prev2 = vec![0.0; n]; // M^(n-2)
+    let mut mass_hist = vec![0.0; n];
     let mut mass_next = vec![0.0; n];
+    let mut have_two_levels = false;
     {
         let oil = case
             .lubricant
@@ -251,15 +300,24 @@ pub fn run(case: &Case) -> CycleResult {
                     (h_oil / h_in).min(1.0)
                 }
             };
+            let dt_eff = if have_two_levels {
+                for i in 0..n {
+                    mass_hist[i] = (4.0 * mass_prev[i] - mass_prev2[i]) / 3.0;
+                }
+                dt * 2.0 / 3.0
+            } else {
+                mass_hist.copy_from_slice(&mass_prev);
+                dt
+            };
             let c = StepConditions {
                 oil: &oil,
                 u,
-                dt,
+                dt: dt_eff,
                 p_lower: pr.below_pa,
                 p_upper: pr.above_pa,
                 p_cav: set.cavitation_pressure_pa,
                 theta_inlet,
-                mass_prev: &mass_prev,
+                mass_prev: &mass_hist,
             };
             let load = (p_e + pr.back_pa) * b;
             let out: StepOutcome = solve_step(&mut solver, &c, &mut state, load, &gt, sigma);
@@ -275,7 +333,9 @@ pub fn run(case: &Case) -> CycleResult {
             );
             let bal = solver.mass_balance(&c, &state);
             solver.stored_mass(&c, &state, &mut mass_next);
+            mass_prev2.copy_from_slice(&mass_prev);
             mass_prev.copy_from_slice(&mass_next);
+            have_two_levels = true;
             let f_total = (fr.viscous + fr.boundary) * face_length;
             *rec = StepRecord {
                 crank_deg: crank,

@@ -29,7 +29,9 @@
 //! carry the edge (gas) pressures. Poiseuille conductance at faces from the exact
 //! profile at the face and the mean of rho/eta of the two nodes; the Couette term
 //! uses the face gap with rho theta taken upwind (first order in theta only, so the
-//! full-film solution is second order); backward Euler in time. Everything is
+//! full-film solution is second order); in time the storage term takes the form
+//! (M - M_hist)/dt, which is backward Euler or, with the history the cycle supplies,
+//! BDF2 (second order). Everything is
 //! conservative: summed over the cells, the residuals telescope to
 //! inflow - outflow - change in stored mass, which is what the mass-balance
 //! diagnostic reports.
@@ -163,7 +165,9 @@ pub struct StepConditions<'a> {
     pub oil: &'a OilState,
     /// Liner velocity in the ring frame [m/s] (+x toward the head).
     pub u: f64,
-    /// Time step [s]; `f64::INFINITY` for a steady solution.
+    /// Time-step coefficient [s] of the storage term d M/dt ~ (M - M_hist)/dt:
+    /// the step for backward Euler, 2/3 of it for BDF2; `f64::INFINITY` for a
+    /// steady solution.
     pub dt: f64,
     /// Pressure at x = -b/2 (below the ring) [Pa, absolute].
     pub p_lower: f64,
@@ -173,8 +177,10 @@ pub struct StepConditions<'a> {
     pub p_cav: f64,
     /// Film fraction of the oil entering at the inlet edge (1 = flooded).
     pub theta_inlet: f64,
-    /// Stored mass rho theta h_T of each node at the previous step [kg/m^2] (only
-    /// interior nodes are read); ignored when `dt` is infinite.
+    /// History term M_hist of the storage term, per node [kg/m^2]: the stored mass
+    /// rho theta h_T of the previous step for backward Euler, or
+    /// (4 M^(n-1) - M^(n-2))/3 for BDF2 (only interior nodes are read); ignored
+    /// when `dt` is infinite.
     pub mass_prev: &'a [f64],
 }
 
@@ -215,6 +221,9 @@ pub struct SolveReport {
     pub load_residual: f64,
     /// The linear system was singular (reported, never a panic).
     pub singular: bool,
+    /// The mass-residual test used the round-off floor of the flux terms instead
+    /// of the tolerance, because the floor lies above it.
+    pub roundoff_limited: bool,
 }
 
 /// Integrated quantities of a converged film, per unit circumference.
@@ -273,6 +282,8 @@ pub struct FilmSolver {
     dwa_node: Vec<f64>,
     /// What the node, face and residual arrays were last evaluated at.
     evaluated: EvalKey,
+    /// Round-off floor of the mass residual at the last evaluation [kg/(m s)].
+    roundoff_floor: f64,
 }
 
 /// The inputs of [`FilmSolver::evaluate`], to recognise a repeated evaluation.
@@ -380,6 +391,7 @@ impl FilmSolver {
             last_loads: (0.0, 0.0, 0.0),
             wa_node: z(n),
             dwa_node: z(n),
+            roundoff_floor: 0.0,
             evaluated: EvalKey {
                 valid: false,
                 oil: None,
@@ -475,17 +487,29 @@ impl FilmSolver {
             self.dg_face[f] = dht + ws * dps;
         }
         let dx = self.grid.dx;
+        let mut term_max: f64 = 0.0;
         for f in 0..n - 1 {
             let k = self.cp_face[f] * 0.5 * (self.roe[f] + self.roe[f + 1]);
             let up = if c.u >= 0.0 { f } else { f + 1 };
-            self.q[f] = -k * (state.p[f + 1] - state.p[f]) / dx
-                + 0.5 * c.u * self.g_face[f] * self.rho[up] * state.theta[up];
+            let poiseuille = -k * (state.p[f + 1] - state.p[f]) / dx;
+            let couette = 0.5 * c.u * self.g_face[f] * self.rho[up] * state.theta[up];
+            self.q[f] = poiseuille + couette;
+            // The pressure difference carries the round-off of the pressures
+            // themselves, not of their difference.
+            let p_scale = k * (state.p[f + 1].abs() + state.p[f].abs()) / dx;
+            term_max = term_max.max(p_scale).max(couette.abs());
         }
         let inv_dt = if c.dt.is_finite() { 1.0 / c.dt } else { 0.0 };
         for i in 1..n - 1 {
             let mass = self.rho[i] * state.theta[i] * self.ht[i];
             self.res[i - 1] = self.q[i] - self.q[i - 1] + dx * inv_dt * (mass - c.mass_prev[i]);
+            term_max = term_max
+                .max(dx * inv_dt * mass)
+                .max(dx * inv_dt * c.mass_prev[i].abs());
         }
+        // A residual made of terms this large cannot be resolved below a few
+        // round-offs of them: the floor that the convergence test allows for.
+        self.roundoff_floor = 16.0 * f64::EPSILON * term_max;
         self.evaluated.record(c, state);
     }
 
@@ -680,7 +704,20 @@ impl FilmSolver {
             report.mass_residual = max_r;
             report.complementarity_residual = max_fb;
             report.load_residual = load_res.abs();
-            if max_r <= tol && max_fb <= tol && load_res.abs() <= tol {
+            // The mass residual converges to the tolerance, or to the round-off
+            // floor of its largest flux term when that lies above it (film
+            // pressures of 1000 bar at TDC carry Poiseuille fluxes whose
+            // cancellation leaves ~1e-11 of the Couette scale).
+            // For the Reynolds condition the complementarity row of a full-film
+            // node is the mass residual on the scale rc.
+            let (tol_r, tol_fb) = if mode == Cavitation::Reynolds {
+                let t = tol.max(self.roundoff_floor / s.rc);
+                (t, t)
+            } else {
+                (tol.max(self.roundoff_floor / s.r), tol)
+            };
+            report.roundoff_limited = tol_r > tol;
+            if max_r <= tol_r && max_fb <= tol_fb && load_res.abs() <= tol {
                 report.converged = true;
                 break;
             }
