@@ -8,7 +8,7 @@
 use criterion::{black_box, criterion_group, criterion_main, BatchSize, Criterion};
 use ringpack::contact::GreenwoodTripp;
 use ringpack::cycle::load_balance::solve_step;
-use ringpack::cycle::{contact_law, film_solver, gas_rule, time_grid, TimeGrid};
+use ringpack::cycle::{contact_law, film_solver, gas_rule, time_grid, CrankGrid};
 use ringpack::film::{FilmSolver, FilmState, StepConditions};
 use ringpack::model::Case;
 use std::time::Duration;
@@ -27,21 +27,14 @@ struct StepSetup {
     gt: GreenwoodTripp,
     state: FilmState,
     mass_prev: Vec<f64>,
-    omega: f64,
-    dt: f64,
-    step_deg: f64,
+    grid: CrankGrid,
 }
 
 impl StepSetup {
     fn new(case: Case) -> Self {
         let geo = &case.geometry;
         let set = &case.solver;
-        let TimeGrid {
-            step_deg,
-            omega,
-            dt,
-            ..
-        } = time_grid(&case);
+        let grid = time_grid(&case);
         let sigma = case.surfaces.sigma();
         let gt = contact_law(&case);
         let solver = film_solver(&case);
@@ -55,7 +48,7 @@ impl StepSetup {
         let c = StepConditions {
             oil: &oil,
             u: 0.0,
-            dt,
+            dt: grid.dt[0],
             p_lower: p0,
             p_upper: p0,
             p_cav: set.cavitation_pressure_pa,
@@ -69,9 +62,7 @@ impl StepSetup {
             gt,
             state,
             mass_prev,
-            omega,
-            dt,
-            step_deg,
+            grid,
         }
     }
 
@@ -80,17 +71,17 @@ impl StepSetup {
     fn step(&mut self, k: usize, state: &mut FilmState, mass_prev: &[f64]) -> usize {
         let case = &self.case;
         let geo = &case.geometry;
-        let crank = self.step_deg * k as f64;
+        let crank = self.grid.crank_deg[k];
         let s = geo.distance_from_tdc_m(crank);
         let oil = case
             .lubricant
             .at_temperature(case.liner_temperature.at(s, geo.stroke_m()));
-        let u = -geo.piston_velocity(crank, self.omega);
+        let u = -geo.piston_velocity(crank, self.grid.omega);
         let pr = gas_rule::pressures(&case.gas, &case.cylinder_pressure, crank);
         let c = StepConditions {
             oil: &oil,
             u,
-            dt: self.dt,
+            dt: self.grid.dt[k],
             p_lower: pr.below_pa,
             p_upper: pr.above_pa,
             p_cav: case.solver.cavitation_pressure_pa,
@@ -111,7 +102,7 @@ impl StepSetup {
         for j in 0..k {
             self.step(j, &mut state, &mass);
             let geo = &self.case.geometry;
-            let crank = self.step_deg * j as f64;
+            let crank = self.grid.crank_deg[j];
             let t = self
                 .case
                 .liner_temperature
@@ -120,7 +111,7 @@ impl StepSetup {
             let c = StepConditions {
                 oil: &oil,
                 u: 0.0,
-                dt: self.dt,
+                dt: self.grid.dt[j],
                 p_lower: 0.0,
                 p_upper: 0.0,
                 p_cav: 0.0,
@@ -141,7 +132,8 @@ fn bench_cycle(c: &mut Criterion) {
 
     let mut one = case.clone();
     one.solver.max_cycles = 1;
-    c.bench_function("one cycle (cold start, 720 steps)", |b| {
+    let n_steps = time_grid(&one).len();
+    c.bench_function(&format!("one cycle (cold start, {n_steps} steps)"), |b| {
         b.iter(|| ringpack::cycle::run(black_box(&one)))
     });
 
@@ -149,17 +141,18 @@ fn bench_cycle(c: &mut Criterion) {
         b.iter(|| ringpack::cycle::run(black_box(&case)))
     });
 
-    // One step at mid-stroke of the expansion stroke (crank 450 deg = 90 deg after
-    // firing TDC), warm-started from the march of the preceding steps.
-    for (name, k) in [
-        ("single step, mid-stroke (450 deg)", 450usize),
-        ("single step, gas-exchange TDC (362 deg)", 362usize),
-    ] {
+    // One step at mid-stroke of the intake stroke (crank 450 deg = 90 deg after the
+    // gas-exchange TDC) and one just after the gas-exchange TDC, each warm-started
+    // from the march of the preceding steps (backward Euler in the storage term).
+    let grid = time_grid(&case);
+    for (what, deg) in [("mid-stroke", 450.0), ("gas-exchange TDC", 362.0)] {
+        let k = grid.nearest(deg, case.geometry.strokes.cycle_deg());
+        let name = format!("single step, {what} ({:.1} deg)", grid.crank_deg[k]);
         let mut setup = StepSetup::new(case.clone());
         setup.march_to(k);
         let start = setup.state.clone();
         let mass = setup.mass_prev.clone();
-        c.bench_function(name, |b| {
+        c.bench_function(&name, |b| {
             b.iter_batched_ref(
                 || start.clone(),
                 |st| setup.step(k, st, &mass),

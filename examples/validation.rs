@@ -215,21 +215,34 @@ fn min_where(tr: &TracesOut, v: &[f64], keep: impl Fn(f64) -> bool) -> (f64, f64
     )
 }
 
-/// The value of `v` at the sample nearest to `crank`.
+/// A crank angle for a table [deg], to 0.1 deg (the grid's nodes are not whole
+/// degrees).
+fn deg(x: f64) -> String {
+    format!("{x:.1}")
+}
+
+/// The value of `v` at `crank`, linearly interpolated between the trace's nodes
+/// (periodically across the end of the cycle). The crank grids of different
+/// resolutions are not nested, so comparisons at one angle interpolate.
 fn at_crank(tr: &TracesOut, v: &[f64], crank: f64) -> f64 {
-    let i = tr
-        .crank_deg
-        .iter()
-        .enumerate()
-        .min_by(|a, b| {
-            (a.1 - crank)
-                .abs()
-                .partial_cmp(&(b.1 - crank).abs())
-                .unwrap_or(std::cmp::Ordering::Equal)
-        })
-        .map(|(i, _)| i)
-        .unwrap_or(0);
-    v[i]
+    let c = &tr.crank_deg;
+    let n = c.len();
+    if n == 0 {
+        return f64::NAN;
+    }
+    // The cycle length: the trace ends one step short of it.
+    let cycle = if c[n - 1] > 360.0 { 720.0 } else { 360.0 };
+    let x = crank.rem_euclid(cycle);
+    let j = c.partition_point(|&a| a <= x); // first node above x
+    let (i0, i1, x0, x1) = if j == 0 {
+        (n - 1, 0, c[n - 1] - cycle, c[0])
+    } else if j == n {
+        (n - 1, 0, c[n - 1], c[0] + cycle)
+    } else {
+        (j - 1, j, c[j - 1], c[j])
+    };
+    let t = (x - x0) / (x1 - x0);
+    v[i0] + t * (v[i1] - v[i0])
 }
 
 // ---------------------------------------------------------------------------------------
@@ -242,39 +255,57 @@ fn section_convergence(rn: &mut Runner, md: &mut String) -> Res<Vec<(&'static st
     writeln!(
         md,
         "Criterion (DESIGN.md, Verification 3): halving the crank step and doubling the nodes \
-         across the ring face change FMEP and the minimum film by under {:.0} %. Each row is \
-         compared with the default (crank step 1.0 deg, 61 nodes). The wall time is this \
+         across the ring face change FMEP and the minimum film by under {:.0} %. The crank \
+         grid is fine at the dead centres and coarse at mid-stroke (src/cycle/crank_grid.rs): \
+         the crank step is the step at the dead centres, and the mid-stroke step is 6 times \
+         it unless a row says otherwise, so halving the crank step halves both. Each row is \
+         compared with the default (crank step 1.0 deg, mid-stroke 6 deg, 61 nodes); the \
+         row with a 1 deg mid-stroke step is the uniform 1 deg grid. The wall time is this \
          machine's, single thread.\n",
         CONVERGENCE_TOLERANCE * 100.0
     )?;
-    let settings = [(1.0, 61usize), (0.5, 61), (1.0, 121), (0.5, 121)];
+    // (dead-centre step, mid-stroke step (None: the default 6x), nodes)
+    let settings = [
+        (1.0, None, 61usize),
+        (1.0, Some(1.0), 61),
+        (0.5, None, 61),
+        (1.0, None, 121),
+        (0.5, None, 121),
+    ];
     let mut defaults = Vec::new();
     let mut verdicts = Vec::new();
     for preset in PRESETS {
         writeln!(md, "### {preset}\n")?;
         writeln!(
             md,
-            "| crank step [deg] | nodes | FMEP [kPa] | change | min film [um] | change | \
-             min film at [deg] | film at the default's min-film angle [um] | change | \
-             converged | wall [s] | verdict |"
+            "| crank step [deg] | mid-stroke step [deg] | steps | nodes | FMEP [kPa] | change | \
+             min film [um] | change | min film at [deg] | film at the default's min-film \
+             angle [um] | change | converged | wall [s] | verdict |"
         )?;
-        writeln!(md, "|---|---|---|---|---|---|---|---|---|---|---|---|")?;
+        writeln!(
+            md,
+            "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+        )?;
         let mut base: Option<Run> = None;
         let mut all_converged = true;
         let mut worst_fmep: (f64, String) = (0.0, String::new());
         let mut worst_film: (f64, String) = (0.0, String::new());
-        for (step, nodes) in settings {
-            let label = format!("{preset} step {step} nodes {nodes}");
-            let body = json!({
+        for (step, mid, nodes) in settings {
+            let mid_label = mid.map_or(String::new(), |m| format!(" mid-stroke {m}"));
+            let label = format!("{preset} step {step}{mid_label} nodes {nodes}");
+            let mut body = json!({
                 "preset": preset,
                 "solver": {"crank_step_deg": step, "axial_nodes": nodes},
             });
+            if let Some(m) = mid {
+                body["solver"]["max_crank_step_deg"] = json!(m);
+            }
             let run = match rn.eval(&label, body) {
                 Ok(r) => r,
                 Err(e) => {
                     writeln!(
                         md,
-                        "| {step} | {nodes} | input error: {e} |||||||||| FAIL |"
+                        "| {step} | {mid_label} | | {nodes} | input error: {e} |||||||||| FAIL |"
                     )?;
                     all_converged = false;
                     continue;
@@ -287,10 +318,12 @@ fn section_convergence(rn: &mut Runner, md: &mut String) -> Res<Vec<(&'static st
                 None => {
                     writeln!(
                         md,
-                        "| {step} | {nodes} | {} | (default) | {} | (default) | {} | {} | (default) | {} | {:.2} | |",
+                        "| {step} | {} | {} | {nodes} | {} | (default) | {} | (default) | {} | {} | (default) | {} | {:.2} | |",
+                        d.max_crank_step_deg,
+                        d.steps_per_cycle,
                         sig(s.fmep_kpa, 5),
                         sig(s.min_film_um, 5),
-                        s.min_film_crank_deg,
+                        deg(s.min_film_crank_deg),
                         sig(s.min_film_um, 5),
                         yes_no(d.converged),
                         run.wall_s
@@ -308,7 +341,7 @@ fn section_convergence(rn: &mut Runner, md: &mut String) -> Res<Vec<(&'static st
                         && d.converged;
                     // The criterion is the row that halves the step and doubles the
                     // nodes together; the one-factor rows show each part's share.
-                    let criterion_row = step == 0.5 && nodes == 121;
+                    let criterion_row = step == 0.5 && mid.is_none() && nodes == 121;
                     let at = format!("step {step} deg, {nodes} nodes");
                     if criterion_row {
                         worst_fmep = (df, at.clone());
@@ -325,12 +358,14 @@ fn section_convergence(rn: &mut Runner, md: &mut String) -> Res<Vec<(&'static st
                     };
                     writeln!(
                         md,
-                        "| {step} | {nodes} | {} | {} | {} | {} | {} | {} | {} | {} | {:.2} | {verdict} |",
+                        "| {step} | {} | {} | {nodes} | {} | {} | {} | {} | {} | {} | {} | {} | {:.2} | {verdict} |",
+                        d.max_crank_step_deg,
+                        d.steps_per_cycle,
                         sig(s.fmep_kpa, 5),
                         pct(df),
                         sig(s.min_film_um, 5),
                         pct(dh),
-                        s.min_film_crank_deg,
+                        deg(s.min_film_crank_deg),
                         sig(same, 5),
                         pct(rel(same, bs.min_film_um)),
                         yes_no(d.converged),
@@ -373,10 +408,10 @@ fn section_convergence(rn: &mut Runner, md: &mut String) -> Res<Vec<(&'static st
     writeln!(
         md,
         "\nThe column \"film at the default's min-film angle\" reads the refined run at the \
-         crank angle where the default run has its minimum: when it moves as much as the \
-         minimum itself, the change is a discretisation error of the film near the dead \
-         centre (the squeeze term's time step), not an artefact of sampling the minimum at \
-         whole degrees.\n"
+         crank angle where the default run has its minimum (interpolated linearly between \
+         the refined run's nodes): when it moves as much as the minimum itself, the change is \
+         a discretisation error of the film near the dead centre (the squeeze term's time \
+         step), not an artefact of where the grid samples the minimum.\n"
     )?;
     Ok(defaults)
 }
@@ -396,8 +431,9 @@ fn section_step_order(
     )?;
     writeln!(
         md,
-        "The film at the default run's min-film angle (a whole degree, so a sample of every \
-         run) at crank steps 1, 0.5 and 0.25 deg, 61 nodes. Observed order \
+        "The film at the default run's min-film angle (interpolated linearly between each \
+         run's nodes) at crank steps 1, 0.5 and 0.25 deg (mid-stroke steps 6, 3 and 1.5 deg), \
+         61 nodes. Observed order \
          p = log2(|h(1) - h(0.5)| / |h(0.5) - h(0.25)|); the extrapolated film is \
          h(0.25) - (h(0.5) - h(0.25)) / (2^p - 1), and the last column is the default's error \
          against it.\n"
@@ -437,7 +473,8 @@ fn section_step_order(
             };
             writeln!(
                 md,
-                "| {preset} | {angle} | {} | {} | {} | {:.2} | {extra} | {err} | {} |",
+                "| {preset} | {:.1} | {} | {} | {} | {:.2} | {extra} | {err} | {} |",
+                angle,
                 sig(h1, 4),
                 sig(h05, 4),
                 sig(h025, 4),
@@ -607,7 +644,7 @@ fn section_diesel(rn: &mut Runner, md: &mut String) -> Res<Vec<FilmPoint>> {
             sig(lo, 3),
             sig(hi, 3),
             sig(s.peak_friction_n, 3),
-            s.peak_friction_crank_deg,
+            deg(s.peak_friction_crank_deg),
             sig(s.fmep_kpa, 4),
             sig(pmax.abs(), 3),
             pat,
@@ -650,7 +687,7 @@ fn section_diesel(rn: &mut Runner, md: &mut String) -> Res<Vec<FilmPoint>> {
             "- At 4000 rpm our top-ring friction peaks at {} N at {} deg (seed: 42 N just after \
              firing TDC). Peak just after firing TDC (0-30 deg): {}.",
             sig(s.peak_friction_n, 3),
-            s.peak_friction_crank_deg,
+            deg(s.peak_friction_crank_deg),
             yes_no(after)
         )?;
     }
@@ -692,7 +729,7 @@ fn section_diesel(rn: &mut Runner, md: &mut String) -> Res<Vec<FilmPoint>> {
             "| {oil} | {} | {} at {} | {} | {} | {} | {} | {} | {} |",
             sig(s.mid_stroke_film_um, 3),
             sig(s.min_film_um, 3),
-            s.min_film_crank_deg,
+            deg(s.min_film_crank_deg),
             sig(s.fmep_kpa, 4),
             sig(hyd, 4),
             sig(asp, 3),
@@ -850,10 +887,10 @@ fn option_row(md: &mut String, name: &str, run: &Run, base: &Run) -> Res<()> {
         sig(s.fmep_kpa, 4),
         pct(rel(s.fmep_kpa, base.resp.summary.fmep_kpa)),
         sig(s.min_film_um, 4),
-        s.min_film_crank_deg,
+        deg(s.min_film_crank_deg),
         sig(s.min_lambda, 3),
         sig(s.peak_friction_n, 4),
-        s.peak_friction_crank_deg,
+        deg(s.peak_friction_crank_deg),
         sig(s.boundary_friction_share, 3),
         sig(s.max_film_pressure_bar, 4),
         sig(d.max_mass_balance_residual, 2),
@@ -868,20 +905,20 @@ fn section_turnbull(rn: &mut Runner, md: &mut String, base: &Run) -> Res<()> {
     writeln!(
         md,
         "3000 rpm, full load, the seed 000 Table 1 lubricant; JFO cavitation, exact \
-         Greenwood-Tripp integrals, crank step 1 deg, 61 nodes.\n"
+         Greenwood-Tripp integrals, crank step 1 deg at the dead centres and 6 deg at mid-stroke, 61 nodes.\n"
     )?;
     writeln!(
         md,
         "- minimum film {} um at {} deg (lambda = {})",
         sig(s.min_film_um, 4),
-        s.min_film_crank_deg,
+        deg(s.min_film_crank_deg),
         sig(s.min_lambda, 3)
     )?;
     writeln!(
         md,
         "- friction peak {} N at {} deg",
         sig(s.peak_friction_n, 4),
-        s.peak_friction_crank_deg
+        deg(s.peak_friction_crank_deg)
     )?;
     writeln!(
         md,
@@ -1209,7 +1246,7 @@ fn section_plots(
     writeln!(md, "## 6. Plots\n")?;
     writeln!(
         md,
-        "Each preset at its defaults (crank step 1 deg, 61 nodes). Friction is the force of the \
+        "Each preset at its defaults (crank step 1 deg at the dead centres and 6 deg at mid-stroke, 61 nodes). Friction is the force of the \
          liner on the ring, + toward the head; the film is the minimum film across the ring \
          face.\n"
     )?;
@@ -1221,10 +1258,13 @@ fn section_plots(
         md,
         "Smoothness of the viscous friction (mean |second difference| per step, \
          40-130 deg of the expansion stroke against 220-310 deg of the next stroke, whose \
-         pressures are low): a ratio far above 1 is the saw-tooth visible in the friction \
-         plots, probably the film's boundaries (rupture or inlet meniscus) moving from node to \
-         node under the high gas load: a grid artefact of a few per cent of the viscous \
-         friction, not physics.\n"
+         pressures are low; the two windows sit at the same places of their half strokes, so \
+         the grid spacing is the same in both): a ratio above 1 is roughness that the gas \
+         load brings, from the film's boundaries (rupture or inlet meniscus) moving from node \
+         to node. Until the pressure-driven shear was weighted by the film fraction like the \
+         Couette shear (src/film/friction.rs), a node whose theta converged to 1 - 1e-13 lost \
+         that shear entirely, and these ratios were 14-35; the rest is a grid effect of the \
+         order of a per cent of the viscous friction (turnbull: 0.08 N on about 5 N).\n"
     )?;
     writeln!(
         md,

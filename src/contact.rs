@@ -274,7 +274,7 @@ pub mod integrals {
 
     #[inline]
     fn phi(l: f64) -> f64 {
-        INV_SQRT_2PI * libm::exp(-0.5 * l * l)
+        INV_SQRT_2PI * (-0.5 * l * l).exp()
     }
 
     /// `F_0(lambda) = Q(lambda) = erfc(lambda / sqrt 2) / 2` \[-\] (Greenwood & Tripp 1970;
@@ -356,7 +356,7 @@ pub mod integrals {
         let h11 = s3 - s2;
         let ln52 = h00 * a[0] + h10 * TABLE_STEP * a[1] + h01 * b[0] + h11 * TABLE_STEP * b[1];
         let ln32 = h00 * a[2] + h10 * TABLE_STEP * a[3] + h01 * b[2] + h11 * TABLE_STEP * b[3];
-        (libm::exp(ln52), libm::exp(ln32))
+        (ln52.exp(), ln32.exp())
     }
 
     /// Asymptotic expansion for large `lambda` (obtained by expanding `exp(-t^2/2)` in
@@ -460,7 +460,7 @@ pub mod integrals {
                 let u = mid + 0.5 * width * xi;
                 let u2 = u * u;
                 // exp(-(l+u^2)^2/2 + lp^2/2): scaled so that nothing underflows for l >= 0
-                let e = libm::exp(-0.5 * (l + u2) * (l + u2) + 0.5 * lp * lp);
+                let e = (-0.5 * (l + u2) * (l + u2) + 0.5 * lp * lp).exp();
                 let base = 2.0 * wi * e * u;
                 for (a, &n) in acc.iter_mut().zip(ns.iter()) {
                     *a += base * pow_half_int(u, u2, n);

@@ -192,6 +192,18 @@ impl OilState {
         self.rho_t * 6e-10 / (d * d)
     }
 
+    /// Density [kg/m^3] and d rho / dp [kg/m^3/Pa] at `p` together (the formulas
+    /// of [`OilState::density`] and [`OilState::ddensity_dp`] with one division).
+    #[inline]
+    pub fn density_and_derivative(&self, p: f64) -> (f64, f64) {
+        let dp = p - P_ATM;
+        let inv = 1.0 / (1.0 + 1.7e-9 * dp);
+        (
+            self.rho_t * (1.0 + 6e-10 * dp * inv),
+            self.rho_t * 6e-10 * inv * inv,
+        )
+    }
+
     /// Density at atmospheric pressure [kg/m^3].
     pub fn density_atm(&self) -> f64 {
         self.rho_t

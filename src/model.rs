@@ -68,8 +68,10 @@ pub enum GasRule {
 /// Numerical settings of the cycle.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SolverSettings {
-    /// Crank step [deg].
+    /// Crank step at the dead centres [deg] (see [`crate::cycle::crank_grid`]).
     pub crank_step_deg: f64,
+    /// Crank step at mid-stroke [deg]; equal to `crank_step_deg` for a uniform grid.
+    pub max_crank_step_deg: f64,
     /// Nodes across the ring face.
     pub axial_nodes: usize,
     /// Cavitation treatment.

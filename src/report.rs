@@ -78,8 +78,12 @@ pub struct DiagnosticsOut {
     pub periodicity_residual: f64,
     /// Wall time [ms].
     pub wall_ms: f64,
-    /// Crank step used [deg].
+    /// Crank step at the dead centres [deg].
     pub crank_step_deg: f64,
+    /// Crank step at mid-stroke [deg].
+    pub max_crank_step_deg: f64,
+    /// Steps per cycle (the traces have one entry per step).
+    pub steps_per_cycle: usize,
     /// Steps that did not converge (last cycle).
     pub failed_steps: usize,
     /// Steps that needed the bracketed fallback (last cycle).
@@ -158,6 +162,8 @@ pub fn response(r: &Resolved, out: &CycleResult, wall_ms: f64) -> EvalResponse {
             periodicity_residual: d.periodicity_residual,
             wall_ms,
             crank_step_deg: d.crank_step_deg,
+            max_crank_step_deg: d.max_crank_step_deg,
+            steps_per_cycle: d.steps_per_cycle,
             failed_steps: d.failed_steps,
             fallback_steps: d.fallback_steps,
             max_mass_balance_residual: d.max_mass_balance_residual,

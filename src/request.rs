@@ -177,8 +177,12 @@ pub struct OperatingInput {
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SolverInput {
-    /// Crank step [deg].
+    /// Crank step at the dead centres [deg].
     pub crank_step_deg: Option<f64>,
+    /// Crank step at mid-stroke [deg] (the grid is fine at the dead centres and
+    /// coarse at mid-stroke); default [`DEFAULT_MID_STROKE_STEP_RATIO`] times
+    /// `crank_step_deg`; equal to it for a uniform grid.
+    pub max_crank_step_deg: Option<f64>,
     /// Nodes across the ring face.
     pub axial_nodes: Option<usize>,
     /// `jfo` (default), `reynolds`, `half_sommerfeld`.
@@ -235,6 +239,10 @@ pub struct EvalRequest {
 
 /// Solver defaults (the figures of docs/validation.md's convergence table).
 pub const DEFAULT_CRANK_STEP_DEG: f64 = 1.0;
+/// Default mid-stroke step over the dead-centre step.
+pub const DEFAULT_MID_STROKE_STEP_RATIO: f64 = 6.0;
+/// Largest mid-stroke crank step [deg].
+pub const MAX_MID_STROKE_STEP_DEG: f64 = 20.0;
 /// Default nodes across the face.
 pub const DEFAULT_AXIAL_NODES: usize = 61;
 
@@ -571,6 +579,14 @@ pub fn resolve(req: &EvalRequest) -> Result<Resolved, InputError> {
         5.0,
         "deg",
     )?;
+    let max_step = check(
+        "solver.max_crank_step_deg",
+        sv.max_crank_step_deg
+            .unwrap_or((DEFAULT_MID_STROKE_STEP_RATIO * step).min(MAX_MID_STROKE_STEP_DEG)),
+        step,
+        MAX_MID_STROKE_STEP_DEG,
+        "deg (at least solver.crank_step_deg)",
+    )?;
     let nodes = sv.axial_nodes.unwrap_or(DEFAULT_AXIAL_NODES);
     check("solver.axial_nodes", nodes as f64, 11.0, 2001.0, "")?;
     let max_cycles = sv.max_cycles.unwrap_or(8);
@@ -591,6 +607,7 @@ pub fn resolve(req: &EvalRequest) -> Result<Resolved, InputError> {
     )? * 1e3;
     let solver = SolverSettings {
         crank_step_deg: step,
+        max_crank_step_deg: max_step,
         axial_nodes: nodes,
         cavitation: match sv.cavitation.unwrap_or(CavitationInput::Jfo) {
             CavitationInput::Jfo => Cavitation::Jfo,

@@ -106,12 +106,15 @@ fn friction_peaks_and_the_film_is_thinnest_near_firing_tdc() {
     );
     // The film at firing TDC is thinner than at the gas-exchange TDC (360 deg).
     let t = r.traces.unwrap();
+    // The crank grid is finer at the dead centres: take the node nearest each angle.
     let at = |deg: f64| {
-        let k = t
-            .crank_deg
-            .iter()
-            .position(|&c| (c - deg).abs() < 1e-9)
-            .unwrap();
+        let mut k = 0;
+        for (j, c) in t.crank_deg.iter().enumerate() {
+            if (c - deg).abs() < (t.crank_deg[k] - deg).abs() {
+                k = j;
+            }
+        }
+        assert!((t.crank_deg[k] - deg).abs() < 1.0, "no node near {deg}");
         t.min_film_um[k]
     };
     assert!(at(2.0) < at(362.0), "{} vs {}", at(2.0), at(362.0));
@@ -128,10 +131,26 @@ fn same_input_same_output_bit_for_bit() {
 fn traces_cover_the_cycle_and_integrate_to_the_summary() {
     let r = run(r#"{"include_traces":true}"#);
     let t = r.traces.as_ref().unwrap();
-    assert_eq!(t.crank_deg.len(), 720);
+    let n = t.crank_deg.len();
+    assert_eq!(n, r.diagnostics.steps_per_cycle);
     assert_eq!(t.crank_deg[0], 0.0);
-    // Mean of the friction power trace = the summary's mean power.
-    let mean = t.friction_power_w.iter().sum::<f64>() / t.friction_power_w.len() as f64;
+    assert!(t.crank_deg.windows(2).all(|w| w[1] > w[0]) && t.crank_deg[n - 1] < 720.0);
+    // The default grid: 1 deg at the dead centres, 6 deg at mid-stroke.
+    let step = |k: usize| t.crank_deg[k + 1] - t.crank_deg[k];
+    assert!((step(0) - 1.0).abs() < 0.05 && (step(n / 8) - 6.0).abs() < 0.3);
+    // The periodic trapezoid rule over the trace's crank angles gives the summary's
+    // mean power.
+    let mut integral = 0.0;
+    for k in 0..n {
+        let next = if k + 1 < n { t.crank_deg[k + 1] } else { 720.0 };
+        let prev = if k > 0 {
+            t.crank_deg[k - 1]
+        } else {
+            t.crank_deg[n - 1] - 720.0
+        };
+        integral += t.friction_power_w[k] * 0.5 * (next - prev);
+    }
+    let mean = integral / 720.0;
     assert!((mean / r.summary.friction_power_w - 1.0).abs() < 1e-12);
     // FMEP = work / swept volume of one cylinder (89.04 x 79.5 mm).
     let vs = std::f64::consts::PI / 4.0 * 0.08904f64.powi(2) * 0.0795;

@@ -86,6 +86,7 @@ fn steady_solve(
         cav,
         &NoContact,
         0.0,
+        None,
     );
     // Loads relative to the ambient (cavitation) pressure.
     (fr.film_load - P_ATM * B, fr.viscous, solver, st)

@@ -64,6 +64,8 @@ fn a_file_argument_and_traces_work() {
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["design"]["tension_n"], 14.0);
+    let steps = v["diagnostics"]["steps_per_cycle"].as_u64().unwrap() as usize;
+    assert!(steps > 100, "{steps}");
     for k in [
         "crank_deg",
         "min_film_um",
@@ -71,7 +73,11 @@ fn a_file_argument_and_traces_work() {
         "friction_power_w",
         "cylinder_pressure_bar",
     ] {
-        assert_eq!(v["traces"][k].as_array().unwrap().len(), 720, "traces.{k}");
+        assert_eq!(
+            v["traces"][k].as_array().unwrap().len(),
+            steps,
+            "traces.{k}"
+        );
     }
 }
 
@@ -116,6 +122,12 @@ fn out_of_range_values_name_the_field_value_and_range() {
     );
     expect_error(r#"{"operating":{"speed_rpm":0}}"#, "operating.speed_rpm");
     expect_error(r#"{"solver":{"axial_nodes":3}}"#, "solver.axial_nodes");
+    // The mid-stroke step may not be finer than the dead-centre step.
+    let v = expect_error(
+        r#"{"solver":{"crank_step_deg":2,"max_crank_step_deg":1}}"#,
+        "solver.max_crank_step_deg",
+    );
+    assert!(v["allowed"].as_str().unwrap().contains("[2, 20]"));
     expect_error(r#"{"operating":{"oil":"castor"}}"#, "operating.oil");
     expect_error(r#"{"preset":"v12"}"#, "preset");
     expect_error(

@@ -13,16 +13,19 @@
 //! * [`gas_rule`]: the pressures above, behind and below the ring.
 //! * [`summary`]: cycle integrals (friction work, FMEP, minimum film, shares).
 
+pub mod crank_grid;
 pub mod gas_rule;
 pub mod load_balance;
+pub mod predictor;
 pub mod summary;
 
 use crate::contact::{GreenwoodTripp, Roughness};
 use crate::film::friction::{friction, Asperities};
 use crate::film::{FilmGrid, FilmSettings, FilmSolver, FilmState, FlowRoughness, StepConditions};
 use crate::model::Case;
+pub use crank_grid::CrankGrid;
 use load_balance::{solve_step, StepOutcome};
-use std::f64::consts::PI;
+use predictor::Predictor;
 
 pub use summary::{CycleSummary, Diagnostics};
 
@@ -151,31 +154,17 @@ impl Asperities for GtLaw<'_> {
     }
 }
 
-/// The time grid of a case: the cycle cut into whole crank steps.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TimeGrid {
-    /// Steps per cycle.
-    pub n_steps: usize,
-    /// Crank step actually used [deg].
-    pub step_deg: f64,
-    /// Crank angular speed [rad/s].
-    pub omega: f64,
-    /// Time step [s].
-    pub dt: f64,
-}
-
-/// The time grid of `case` (at least 8 steps per cycle).
-pub fn time_grid(case: &Case) -> TimeGrid {
-    let cycle_deg = case.geometry.strokes.cycle_deg();
-    let n_steps = ((cycle_deg / case.solver.crank_step_deg).round() as usize).max(8);
-    let step_deg = cycle_deg / n_steps as f64;
-    let omega = case.speed_rpm * 2.0 * PI / 60.0;
-    TimeGrid {
-        n_steps,
-        step_deg,
-        omega,
-        dt: step_deg.to_radians() / omega,
-    }
+/// The crank grid of `case` (see [`crank_grid`]). The settings were validated
+/// where they entered, so the grid exists.
+pub fn time_grid(case: &Case) -> CrankGrid {
+    let set = &case.solver;
+    CrankGrid::new(
+        case.geometry.strokes.cycle_deg(),
+        case.speed_rpm,
+        set.crank_step_deg,
+        set.max_crank_step_deg.max(set.crank_step_deg),
+    )
+    .expect("crank grid of a validated case")
 }
 
 /// The Greenwood-Tripp law of the case's surface pair (seed 000 eq 10-13).
@@ -223,12 +212,9 @@ pub fn film_solver(case: &Case) -> FilmSolver {
 pub fn run(case: &Case) -> CycleResult {
     let geo = &case.geometry;
     let set = &case.solver;
-    let TimeGrid {
-        n_steps,
-        step_deg,
-        omega,
-        dt,
-    } = time_grid(case);
+    let grid = time_grid(case);
+    let n_steps = grid.len();
+    let omega = grid.omega;
     let b = case.profile.axial_height_m;
     let bore = geo.bore_m;
     let face_length = case.ring.face_length(bore);
@@ -252,6 +238,8 @@ pub fn run(case: &Case) -> CycleResult {
     let mut mass_hist = vec![0.0; n];
     let mut mass_next = vec![0.0; n];
     let mut have_two_levels = false;
+    let mut predictor = Predictor::new(n);
+    let mut eta_node = vec![0.0; n];
     {
         let oil = case
             .lubricant
@@ -259,7 +247,7 @@ pub fn run(case: &Case) -> CycleResult {
         let c = StepConditions {
             oil: &oil,
             u: 0.0,
-            dt,
+            dt: grid.dt[0],
             p_lower: p0,
             p_upper: p0,
             p_cav: set.cavitation_pressure_pa,
@@ -280,7 +268,9 @@ pub fn run(case: &Case) -> CycleResult {
     while cycles < set.max_cycles.max(1) {
         cycles += 1;
         for (k, rec) in steps.iter_mut().enumerate() {
-            let crank = step_deg * k as f64;
+            let crank = grid.crank_deg[k];
+            let dt = grid.dt[k];
+            let dt_before = grid.dt[(k + n_steps - 1) % n_steps];
             let s = geo.distance_from_tdc_m(crank);
             let t_k = case.liner_temperature.at(s, stroke);
             let oil = case.lubricant.at_temperature(t_k);
@@ -301,10 +291,18 @@ pub fn run(case: &Case) -> CycleResult {
                 }
             };
             let dt_eff = if have_two_levels {
+                // Variable-step BDF2 with w = dt_n / dt_(n-1):
+                // dM/dt ~ [(1+2w)/(1+w) M^n - (1+w) M^(n-1) + w^2/(1+w) M^(n-2)] / dt_n
+                //       = (M^n - M_hist) / dt_eff,
+                // M_hist = ((1+w)^2 M^(n-1) - w^2 M^(n-2)) / (1+2w),
+                // dt_eff = dt_n (1+w) / (1+2w); w = 1 gives the constant-step form.
+                let w = dt / dt_before;
+                let den = 1.0 + 2.0 * w;
+                let (c1, c2) = ((1.0 + w) * (1.0 + w) / den, w * w / den);
                 for i in 0..n {
-                    mass_hist[i] = (4.0 * mass_prev[i] - mass_prev2[i]) / 3.0;
+                    mass_hist[i] = c1 * mass_prev[i] - c2 * mass_prev2[i];
                 }
-                dt * 2.0 / 3.0
+                dt * (1.0 + w) / den
             } else {
                 mass_hist.copy_from_slice(&mass_prev);
                 dt
@@ -320,8 +318,10 @@ pub fn run(case: &Case) -> CycleResult {
                 mass_prev: &mass_hist,
             };
             let load = (p_e + pr.back_pa) * b;
+            predictor.predict(&mut state, dt, c.p_cav);
             let out: StepOutcome = solve_step(&mut solver, &c, &mut state, load, &gt, sigma);
             total_iterations += out.iterations;
+            eta_node.copy_from_slice(solver.node_viscosity(&c, &state));
             let fr = friction(
                 solver.grid(),
                 &state,
@@ -330,7 +330,9 @@ pub fn run(case: &Case) -> CycleResult {
                 set.cavitation,
                 &gt_law,
                 case.surfaces.boundary_shear_coefficient,
+                Some(&eta_node),
             );
+            predictor.record(&state, dt);
             let bal = solver.mass_balance(&c, &state);
             solver.stored_mass(&c, &state, &mut mass_next);
             mass_prev2.copy_from_slice(&mass_prev);
@@ -362,7 +364,7 @@ pub fn run(case: &Case) -> CycleResult {
             };
         }
         let films: Vec<f64> = steps.iter().map(|r| r.min_film_m).collect();
-        let fmep = summary::friction_work(&steps, dt);
+        let fmep = summary::friction_work(&steps, &grid);
         if let Some((prev_films, prev_fmep)) = &prev_cycle {
             let mut r: f64 = ((fmep - prev_fmep) / fmep.abs().max(1e-300)).abs();
             for (a, p) in films.iter().zip(prev_films) {
@@ -376,14 +378,14 @@ pub fn run(case: &Case) -> CycleResult {
         }
         prev_cycle = Some((films, fmep));
     }
-    let summary = summary::summarise(&steps, dt, case, step_deg);
+    let summary = summary::summarise(&steps, &grid, case);
     let diagnostics = summary::diagnose(
         &steps,
         cycles,
         periodic,
         periodicity_residual,
         total_iterations,
-        step_deg,
+        &grid,
     );
     CycleResult {
         steps,

@@ -1,14 +1,15 @@
 //! Cycle integrals and diagnostics (DESIGN item 9).
 //!
-//! * Friction work per cycle W_f = sum |F V_p| dt over the periodic cycle (the
-//!   rectangle rule on a periodic integrand is the trapezoid rule) [J].
+//! * Friction work per cycle W_f = sum_k |F V_p|_k w_k over the periodic cycle,
+//!   w_k the trapezoid weights of the crank grid (half the time from the previous
+//!   node to the next) [J].
 //! * Mean friction power W_f / T_cycle [W].
 //! * FMEP = W_f / V_s, the ring's friction work per cycle over one cylinder's swept
 //!   volume [Pa].
 //! * Boundary share: boundary friction work over viscous plus boundary friction
 //!   work, each taken as sum |F_part V_p| dt.
 
-use super::StepRecord;
+use super::{CrankGrid, StepRecord};
 use crate::model::Case;
 
 /// Cycle integrals (SI).
@@ -50,8 +51,12 @@ pub struct Diagnostics {
     pub cycles: usize,
     /// Relative change of the film trace and FMEP over the last cycle.
     pub periodicity_residual: f64,
-    /// Crank step actually used [deg] (the cycle divided into whole steps).
+    /// Crank step at the dead centres [deg] (the smallest step of the grid).
     pub crank_step_deg: f64,
+    /// Crank step at mid-stroke [deg] (the largest step of the grid).
+    pub max_crank_step_deg: f64,
+    /// Steps per cycle.
+    pub steps_per_cycle: usize,
     /// Steps of the last cycle that did not converge.
     pub failed_steps: usize,
     /// Steps of the last cycle that needed the bracketed fallback.
@@ -67,14 +72,18 @@ pub struct Diagnostics {
 }
 
 /// Friction work per cycle [J].
-pub fn friction_work(steps: &[StepRecord], dt: f64) -> f64 {
-    steps.iter().map(|r| r.friction_power_w).sum::<f64>() * dt
+pub fn friction_work(steps: &[StepRecord], grid: &CrankGrid) -> f64 {
+    steps
+        .iter()
+        .zip(&grid.weight_s)
+        .map(|(r, w)| r.friction_power_w * w)
+        .sum::<f64>()
 }
 
 /// Cycle integrals of the periodic cycle.
-pub fn summarise(steps: &[StepRecord], dt: f64, case: &Case, step_deg: f64) -> CycleSummary {
-    let work = friction_work(steps, dt);
-    let period = dt * steps.len() as f64;
+pub fn summarise(steps: &[StepRecord], grid: &CrankGrid, case: &Case) -> CycleSummary {
+    let work = friction_work(steps, grid);
+    let period = grid.period_s();
     let sigma = case.surfaces.sigma();
     let mut s = CycleSummary {
         friction_work_j: work,
@@ -85,7 +94,7 @@ pub fn summarise(steps: &[StepRecord], dt: f64, case: &Case, step_deg: f64) -> C
     };
     let mut wb = 0.0;
     let mut wv = 0.0;
-    for r in steps {
+    for (r, w) in steps.iter().zip(&grid.weight_s) {
         if r.min_film_m < s.min_film_m {
             s.min_film_m = r.min_film_m;
             s.min_film_crank_deg = r.crank_deg;
@@ -96,12 +105,12 @@ pub fn summarise(steps: &[StepRecord], dt: f64, case: &Case, step_deg: f64) -> C
         }
         s.max_asperity_pressure_pa = s.max_asperity_pressure_pa.max(r.max_asperity_pressure_pa);
         s.max_film_pressure_pa = s.max_film_pressure_pa.max(r.max_film_pressure_pa);
-        wb += (r.boundary_friction_n * r.piston_velocity).abs();
-        wv += (r.viscous_friction_n * r.piston_velocity).abs();
+        wb += (r.boundary_friction_n * r.piston_velocity).abs() * w;
+        wv += (r.viscous_friction_n * r.piston_velocity).abs() * w;
     }
     s.min_lambda = s.min_film_m / sigma;
     s.boundary_friction_share = if wb + wv > 0.0 { wb / (wb + wv) } else { 0.0 };
-    let cycle = step_deg * steps.len() as f64;
+    let cycle = case.geometry.strokes.cycle_deg();
     let mids: Vec<f64> = if cycle > 400.0 {
         vec![90.0, 270.0, 450.0, 630.0]
     } else {
@@ -109,7 +118,7 @@ pub fn summarise(steps: &[StepRecord], dt: f64, case: &Case, step_deg: f64) -> C
     };
     let mut acc = 0.0;
     for m in &mids {
-        let k = ((m / step_deg).round() as usize) % steps.len();
+        let k = grid.nearest(*m, cycle);
         acc += steps[k].min_film_m;
     }
     s.mid_stroke_film_m = acc / mids.len() as f64;
@@ -123,14 +132,16 @@ pub fn diagnose(
     periodic: bool,
     periodicity_residual: f64,
     newton_iterations: usize,
-    step_deg: f64,
+    grid: &CrankGrid,
 ) -> Diagnostics {
     let failed = steps.iter().filter(|r| !r.converged).count();
     Diagnostics {
         converged: periodic && failed == 0,
         cycles,
         periodicity_residual,
-        crank_step_deg: step_deg,
+        crank_step_deg: grid.dead_centre_step_deg,
+        max_crank_step_deg: grid.mid_stroke_step_deg,
+        steps_per_cycle: grid.len(),
         failed_steps: failed,
         fallback_steps: steps.iter().filter(|r| r.used_fallback).count(),
         max_mass_balance_residual: steps

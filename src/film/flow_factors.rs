@@ -38,13 +38,39 @@ pub fn phi_x_and_derivative(h_ratio: f64) -> (f64, f64) {
     (1.0 - 0.90 * e, 0.90 * 0.56 * e)
 }
 
+/// Decay rate of the exponential in phi_x [-].
+pub const PHI_X_DECAY: f64 = 0.56;
+/// Decay rate of the exponential in the H > 5 branch of Phi_s [-].
+pub const PHI_S_DECAY: f64 = 0.25;
+/// Upper end of the near-contact branch of Phi_s [-].
+pub const PHI_S_JOIN: f64 = 5.0;
+
+/// phi_x and d phi_x / dH from e = exp(-0.56 H) (the same formula as
+/// [`phi_x_and_derivative`]). A caller whose gaps are h_m + h_s at fixed h_s can
+/// form e as exp(-0.56 h_m/sigma) exp(-0.56 h_s/sigma), one exponential per film
+/// instead of one per face (the product differs from the direct exponential by
+/// rounding only).
+#[inline]
+pub fn phi_x_from_decay(e: f64) -> (f64, f64) {
+    (1.0 - 0.90 * e, 0.90 * PHI_X_DECAY * e)
+}
+
+/// Phi_s and d Phi_s / dH on the H > 5 branch from e = exp(-0.25 H) (the same
+/// formula as [`phi_s_and_derivative`] there; see [`phi_x_from_decay`] for the use).
+#[inline]
+pub fn phi_s_high_from_decay(e: f64) -> (f64, f64) {
+    let ps = 1.126 * e;
+    (ps, -PHI_S_DECAY * ps)
+}
+
 /// Shear flow factor of one rough moving surface, Phi_s(H) (gamma = 1):
 /// 1.899 H^0.98 exp(-0.92 H + 0.05 H^2) for H <= 5, 1.126 exp(-0.25 H) above [-].
 /// (The two branches meet within 0.3 % at H = 5.)
 #[inline]
 pub fn phi_s(h_ratio: f64) -> f64 {
-    if h_ratio <= 5.0 {
-        1.899 * h_ratio.powf(0.98) * (-0.92 * h_ratio + 0.05 * h_ratio * h_ratio).exp()
+    if h_ratio <= PHI_S_JOIN {
+        // H^0.98 exp(q) as one exponential of (0.98 ln H + q).
+        1.899 * (0.98 * h_ratio.ln() - 0.92 * h_ratio + 0.05 * h_ratio * h_ratio).exp()
     } else {
         1.126 * (-0.25 * h_ratio).exp()
     }
@@ -104,7 +130,7 @@ pub fn phi_f(h_ratio: f64) -> f64 {
 #[inline]
 pub fn phi_fs(h_ratio: f64) -> f64 {
     if h_ratio <= 7.0 {
-        11.1 * h_ratio.powf(2.31) * (-2.38 * h_ratio + 0.11 * h_ratio * h_ratio).exp()
+        11.1 * (2.31 * h_ratio.ln() - 2.38 * h_ratio + 0.11 * h_ratio * h_ratio).exp()
     } else {
         0.0
     }
@@ -171,6 +197,19 @@ mod tests {
             assert!((fd - dphi_s(h)).abs() < 1e-7, "{h}");
             assert_eq!(phi_x_and_derivative(h), (phi_x(h), dphi_x(h)));
             assert_eq!(phi_s_and_derivative(h), (phi_s(h), dphi_s(h)));
+        }
+        // The separable forms against the direct ones, with the exponential split
+        // as h_m and h_s parts.
+        for (hm, hs) in [(0.5, 4.7), (3.0, 12.0), (8.0, 50.0)] {
+            let hr: f64 = hm + hs;
+            let ex = (-PHI_X_DECAY * hm).exp() * (-PHI_X_DECAY * hs).exp();
+            let (a, da) = phi_x_from_decay(ex);
+            let (b, db) = phi_x_and_derivative(hr);
+            assert!((a - b).abs() <= 4.0 * f64::EPSILON && (da - db).abs() <= 1e-14 * db.abs());
+            let es = (-PHI_S_DECAY * hm).exp() * (-PHI_S_DECAY * hs).exp();
+            let (c, dc) = phi_s_high_from_decay(es);
+            let (d, dd) = phi_s_and_derivative(hr);
+            assert!((c - d).abs() <= 1e-14 * d && (dc - dd).abs() <= 1e-14 * dd.abs());
         }
         let s = 0.3e-6;
         for h in [0.1e-6, 0.5e-6, 1.0e-6] {

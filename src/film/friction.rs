@@ -3,7 +3,7 @@
 //! Total friction (seed 000 eq 12): f = f_v + f_b with
 //!
 //! * viscous: f_v = integral tau (1 - A_e/A) dx, where the Newtonian shear stress on
-//!   the ring face is tau_N = theta (eta u / h)(phi_f + w_s phi_fs) - phi_fp (h/2) dp/dx
+//!   the ring face is tau_N = theta [(eta u / h)(phi_f + w_s phi_fs) - phi_fp (h/2) dp/dx]
 //!   (Patir & Cheng 1979 shear-stress factors; seed 001 eq 19), limited by Eyring:
 //!   tau = tau0 asinh(tau_N / tau0). In a cavitated zone only the oil streamers
 //!   (fraction theta) shear.
@@ -43,6 +43,8 @@ pub trait Asperities {
 }
 
 /// Friction and loads of the solved `state` (see the module doc for the equations).
+/// `eta_node`, when given, holds the viscosity at each node of `state` (from the
+/// film solver's evaluation), which saves evaluating the Roelands law again.
 #[allow(clippy::too_many_arguments)]
 #[allow(clippy::needless_range_loop)] // several arrays share the node index
 pub fn friction(
@@ -53,6 +55,7 @@ pub fn friction(
     cavitation: Cavitation,
     asperities: &impl Asperities,
     boundary_shear_coefficient: f64,
+    eta_node: Option<&[f64]>,
 ) -> FrictionPerLength {
     let n = grid.len();
     let sigma = rough.sigma_m;
@@ -120,13 +123,19 @@ pub fn friction(
             };
             (pp - pm) / (2.0 * grid.dx)
         };
-        let eta = c.oil.viscosity(p);
-        let couette = theta_shear[i] * eta * c.u / h * (phi_f(hr) + ws * phi_fs(hr));
-        let poiseuille = if theta_shear[i] >= 1.0 {
-            -phi_fp(hr) * 0.5 * h * dpdx
-        } else {
-            0.0
+        // The film solver's node viscosities when given (the same law at the same
+        // pressure, unless half-Sommerfeld lifted a sub-cavitation node to p_cav).
+        let eta = match eta_node {
+            Some(e) if p == state.p[i] => e[i],
+            _ => c.oil.viscosity(p),
         };
+        let couette = theta_shear[i] * eta * c.u / h * (phi_f(hr) + ws * phi_fs(hr));
+        // Weighted by the film fraction like the Couette term, so that the shear is
+        // continuous in theta: a full-film node whose theta converged to 1 - 1e-13
+        // must not lose its pressure-driven shear (an on/off switch here made the
+        // friction jump by percent between Newton solutions that agree to 1e-13).
+        // In a cavitated zone p is uniform and the term vanishes with dp/dx.
+        let poiseuille = -theta_shear[i] * phi_fp(hr) * 0.5 * h * dpdx;
         let tau = c.oil.eyring(couette + poiseuille);
         let ae = asperities.area_fraction(h);
         let pa = asperities.pressure(h);

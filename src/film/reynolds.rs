@@ -44,7 +44,10 @@
 //! The squeeze term d(rho theta h_T)/dt makes the balance implicit in h_m. The
 //! bordered tridiagonal system is solved with two solves on one factorisation.
 
-use super::flow_factors::{average_gap, phi_s_and_derivative, phi_x_and_derivative};
+use super::flow_factors::{
+    average_gap, phi_s_and_derivative, phi_s_high_from_decay, phi_x_from_decay, PHI_S_DECAY,
+    PHI_S_JOIN, PHI_X_DECAY,
+};
 use super::tridiag::Tridiag;
 use crate::lubricant::OilState;
 
@@ -249,6 +252,7 @@ pub struct FilmSolver {
     dht: Vec<f64>,
     rho: Vec<f64>,
     drho: Vec<f64>,
+    eta: Vec<f64>,
     roe: Vec<f64>,
     droe: Vec<f64>,
     // face quantities
@@ -257,6 +261,10 @@ pub struct FilmSolver {
     g_face: Vec<f64>,
     dg_face: Vec<f64>,
     q: Vec<f64>,
+    /// exp(-0.56 h_s/sigma) and exp(-0.25 h_s/sigma) at the faces: the h_s parts of
+    /// the flow-factor exponentials (see `flow_factors::phi_x_from_decay`).
+    decay_x_face: Vec<f64>,
+    decay_s_face: Vec<f64>,
     // residuals and Newton pieces (interior index k = i - 1)
     res: Vec<f64>,
     fb: Vec<f64>,
@@ -359,6 +367,14 @@ impl FilmSolver {
         let n = grid.len();
         let m = n - 2;
         let z = |k| vec![0.0; k];
+        let decay = |rate: f64| -> Vec<f64> {
+            grid.hs_face
+                .iter()
+                .map(|hs| (-rate * hs / rough.sigma_m).exp())
+                .collect()
+        };
+        let decay_x_face = decay(PHI_X_DECAY);
+        let decay_s_face = decay(PHI_S_DECAY);
         Self {
             apex: unimodal_apex(&grid.hs_node),
             grid,
@@ -369,6 +385,7 @@ impl FilmSolver {
             dht: z(n),
             rho: z(n),
             drho: z(n),
+            eta: z(n),
             roe: z(n),
             droe: z(n),
             cp_face: z(n - 1),
@@ -376,6 +393,8 @@ impl FilmSolver {
             g_face: z(n - 1),
             dg_face: z(n - 1),
             q: z(n - 1),
+            decay_x_face,
+            decay_s_face,
             res: z(m),
             fb: z(m),
             jy: z(m),
@@ -460,52 +479,100 @@ impl FilmSolver {
         let n = self.grid.len();
         let sigma = self.rough.sigma_m;
         let ws = self.rough.shear_flow_weight;
-        for i in 0..n {
-            let h = state.h_m + self.grid.hs_node[i];
-            self.h[i] = h;
-            let (ht, dht) = average_gap(h, sigma);
-            self.ht[i] = ht;
-            self.dht[i] = dht;
-            let p = state.p[i];
-            let rho = c.oil.density(p);
-            let drho = c.oil.ddensity_dp(p);
-            let (eta, deta) = c.oil.viscosity_and_derivative(p);
-            self.rho[i] = rho;
-            self.drho[i] = drho;
-            self.roe[i] = rho / eta;
-            self.droe[i] = (drho * eta - rho * deta) / (eta * eta);
+        // Exact-length views, so that the loops below index without bounds checks.
+        let p = &state.p[..n];
+        let th = &state.theta[..n];
+        let hs_node = &self.grid.hs_node[..n];
+        let hs_face = &self.grid.hs_face[..n - 1];
+        let mass_prev = &c.mass_prev[..n];
+        {
+            let h_node = &mut self.h[..n];
+            let ht_node = &mut self.ht[..n];
+            let dht_node = &mut self.dht[..n];
+            let rho_node = &mut self.rho[..n];
+            let drho_node = &mut self.drho[..n];
+            let eta_node = &mut self.eta[..n];
+            let roe = &mut self.roe[..n];
+            let droe = &mut self.droe[..n];
+            for i in 0..n {
+                let h = state.h_m + hs_node[i];
+                h_node[i] = h;
+                let (ht, dht) = average_gap(h, sigma);
+                ht_node[i] = ht;
+                dht_node[i] = dht;
+                let pi = p[i];
+                let (rho, drho) = c.oil.density_and_derivative(pi);
+                let (eta, deta) = c.oil.viscosity_and_derivative(pi);
+                rho_node[i] = rho;
+                drho_node[i] = drho;
+                eta_node[i] = eta;
+                let inv_eta = 1.0 / eta;
+                roe[i] = rho * inv_eta;
+                droe[i] = (drho - rho * deta * inv_eta) * inv_eta;
+            }
         }
-        for f in 0..n - 1 {
-            let h = state.h_m + self.grid.hs_face[f];
-            let hr = h / sigma;
-            let (px, dpx) = phi_x_and_derivative(hr);
-            self.cp_face[f] = px * h * h * h / 12.0;
-            self.dcp_face[f] = (dpx / sigma * h * h * h + 3.0 * px * h * h) / 12.0;
-            let (ht, dht) = average_gap(h, sigma);
-            let (ps, dps) = phi_s_and_derivative(hr);
-            self.g_face[f] = ht + ws * sigma * ps;
-            self.dg_face[f] = dht + ws * dps;
+        // The exponentials of phi_x and of the thick-film branch of Phi_s split into
+        // an h_m part (once here) and an h_s part (per face, fixed with the grid).
+        let ex_m = (-PHI_X_DECAY * state.h_m / sigma).exp();
+        let es_m = (-PHI_S_DECAY * state.h_m / sigma).exp();
+        {
+            let decay_x = &self.decay_x_face[..n - 1];
+            let decay_s = &self.decay_s_face[..n - 1];
+            let cp = &mut self.cp_face[..n - 1];
+            let dcp = &mut self.dcp_face[..n - 1];
+            let g = &mut self.g_face[..n - 1];
+            let dg = &mut self.dg_face[..n - 1];
+            let inv_sigma = 1.0 / sigma;
+            for f in 0..n - 1 {
+                let h = state.h_m + hs_face[f];
+                let hr = h * inv_sigma;
+                let (px, dpx) = phi_x_from_decay(ex_m * decay_x[f]);
+                let h2 = h * h;
+                cp[f] = px * h2 * h * (1.0 / 12.0);
+                dcp[f] = (dpx * inv_sigma * h + 3.0 * px) * h2 * (1.0 / 12.0);
+                let (ht, dht) = average_gap(h, sigma);
+                let (ps, dps) = if hr > PHI_S_JOIN {
+                    phi_s_high_from_decay(es_m * decay_s[f])
+                } else {
+                    phi_s_and_derivative(hr)
+                };
+                g[f] = ht + ws * sigma * ps;
+                dg[f] = dht + ws * dps;
+            }
         }
         let dx = self.grid.dx;
         let mut term_max: f64 = 0.0;
+        let cp = &self.cp_face[..n - 1];
+        let g = &self.g_face[..n - 1];
+        let roe = &self.roe[..n];
+        let rho = &self.rho[..n];
+        let ht = &self.ht[..n];
+        let q = &mut self.q[..n - 1];
+        let upwind_left = c.u >= 0.0;
+        let inv_dx = 1.0 / dx;
         for f in 0..n - 1 {
-            let k = self.cp_face[f] * 0.5 * (self.roe[f] + self.roe[f + 1]);
-            let up = if c.u >= 0.0 { f } else { f + 1 };
-            let poiseuille = -k * (state.p[f + 1] - state.p[f]) / dx;
-            let couette = 0.5 * c.u * self.g_face[f] * self.rho[up] * state.theta[up];
-            self.q[f] = poiseuille + couette;
+            let k = cp[f] * 0.5 * (roe[f] + roe[f + 1]) * inv_dx;
+            let (rho_up, th_up) = if upwind_left {
+                (rho[f], th[f])
+            } else {
+                (rho[f + 1], th[f + 1])
+            };
+            let poiseuille = -k * (p[f + 1] - p[f]);
+            let couette = 0.5 * c.u * g[f] * rho_up * th_up;
+            q[f] = poiseuille + couette;
             // The pressure difference carries the round-off of the pressures
             // themselves, not of their difference.
-            let p_scale = k * (state.p[f + 1].abs() + state.p[f].abs()) / dx;
+            let p_scale = k * (p[f + 1].abs() + p[f].abs());
             term_max = term_max.max(p_scale).max(couette.abs());
         }
         let inv_dt = if c.dt.is_finite() { 1.0 / c.dt } else { 0.0 };
+        let res = &mut self.res[..n - 2];
         for i in 1..n - 1 {
-            let mass = self.rho[i] * state.theta[i] * self.ht[i];
-            self.res[i - 1] = self.q[i] - self.q[i - 1] + dx * inv_dt * (mass - c.mass_prev[i]);
+            let mass = rho[i] * th[i] * ht[i];
+            res[i - 1] = q[i] - q[i - 1] + dx * inv_dt * (mass - mass_prev[i]);
             term_max = term_max
                 .max(dx * inv_dt * mass)
-                .max(dx * inv_dt * c.mass_prev[i].abs());
+                .max(dx * inv_dt * mass_prev[i].abs());
         }
         // A residual made of terms this large cannot be resolved below a few
         // round-offs of them: the floor that the convergence test allows for.
@@ -662,6 +729,154 @@ impl FilmSolver {
         rep
     }
 
+    /// Rows of the Schur-reduced tridiagonal system of one Newton iteration: the
+    /// Jacobian of the mass residual of each interior node (in p and theta of the
+    /// node and its neighbours, and in ln h_m), with the per-node elimination
+    /// `coef_*`, `off_*` of the complementarity row substituted, scaled by the
+    /// residual scale. Fills `tri`, `rhs1` and `jy`. (The arrays are re-sliced to
+    /// their exact lengths first so that the indexing below needs no bounds checks.)
+    fn assemble_rows(&mut self, c: &StepConditions, state: &FilmState, s: &Scales, inv_dt: f64) {
+        let n = self.grid.len();
+        let m = n - 2;
+        let mode = self.settings.cavitation;
+        let dx = self.grid.dx;
+        let inv_dx = 1.0 / dx;
+        let u = c.u;
+        let upwind_left = u >= 0.0;
+        let p = &state.p[..n];
+        let th = &state.theta[..n];
+        let rho = &self.rho[..n];
+        let drho = &self.drho[..n];
+        let roe = &self.roe[..n];
+        let droe = &self.droe[..n];
+        let ht = &self.ht[..n];
+        let dht = &self.dht[..n];
+        let cp = &self.cp_face[..n - 1];
+        let dcp = &self.dcp_face[..n - 1];
+        let g = &self.g_face[..n - 1];
+        let dg = &self.dg_face[..n - 1];
+        let res = &self.res[..m];
+        let coef_p = &self.coef_p[..m];
+        let off_p = &self.off_p[..m];
+        let coef_t = &self.coef_t[..m];
+        let off_t = &self.off_t[..m];
+        let lower = &mut self.tri.lower[..m - 1];
+        let diag = &mut self.tri.diag[..m];
+        let upper = &mut self.tri.upper[..m - 1];
+        let rhs1 = &mut self.rhs1[..m];
+        let jyv = &mut self.jy[..m];
+        for k in 0..m {
+            let i = k + 1;
+            let fl = i - 1; // face on the left
+            let fr = i; // face on the right
+            let kl = cp[fl] * 0.5 * (roe[fl] + roe[fl + 1]);
+            let kr = cp[fr] * 0.5 * (roe[fr] + roe[fr + 1]);
+            let dpl = (p[i] - p[i - 1]) * inv_dx;
+            let dpr = (p[i + 1] - p[i]) * inv_dx;
+            let cl = 0.5 * u * g[fl];
+            let cr = 0.5 * u * g[fr];
+            // d q_l / d p_{i-1}, d p_i ; d q_r / d p_i, d p_{i+1}
+            let (kl_dx, kr_dx) = (kl * inv_dx, kr * inv_dx);
+            let mut dql_dpm = kl_dx - cp[fl] * 0.5 * droe[i - 1] * dpl;
+            let mut dql_dpi = -kl_dx - cp[fl] * 0.5 * droe[i] * dpl;
+            let mut dqr_dpi = kr_dx - cp[fr] * 0.5 * droe[i] * dpr;
+            let mut dqr_dpp = -kr_dx - cp[fr] * 0.5 * droe[i + 1] * dpr;
+            // theta derivatives (only interior thetas are unknowns)
+            let mut jt_m = 0.0;
+            let mut jt_i = dx * inv_dt * rho[i] * ht[i];
+            let mut jt_p = 0.0;
+            // upwind node of each face: the left one when the liner moves to +x
+            let (thl, thr);
+            if upwind_left {
+                dql_dpm += cl * drho[i - 1] * th[i - 1];
+                dqr_dpi += cr * drho[i] * th[i];
+                jt_m -= cl * rho[i - 1];
+                jt_i += cr * rho[i];
+                thl = th[i - 1] * rho[i - 1];
+                thr = th[i] * rho[i];
+            } else {
+                dql_dpi += cl * drho[i] * th[i];
+                dqr_dpp += cr * drho[i + 1] * th[i + 1];
+                jt_i -= cl * rho[i];
+                jt_p += cr * rho[i + 1];
+                thl = th[i] * rho[i];
+                thr = th[i + 1] * rho[i + 1];
+            }
+            let jp_m = -dql_dpm;
+            let jp_i = dqr_dpi - dql_dpi + dx * inv_dt * th[i] * ht[i] * drho[i];
+            let jp_p = dqr_dpp;
+            // d R / d h_m
+            let dqr_dh = -dcp[fr] * 0.5 * (roe[fr] + roe[fr + 1]) * dpr + 0.5 * u * dg[fr] * thr;
+            let dql_dh = -dcp[fl] * 0.5 * (roe[fl] + roe[fl + 1]) * dpl + 0.5 * u * dg[fl] * thl;
+            let jh = dqr_dh - dql_dh + dx * inv_dt * rho[i] * th[i] * dht[i];
+            let jy = jh * state.h_m;
+
+            let has_m = k > 0;
+            let has_p = k + 1 < m;
+            // Combine into the row of the reduced system.
+            let (mut lo, mut di, mut up_, mut rhs, jyr);
+            match mode {
+                Cavitation::Jfo => {
+                    let inv = 1.0 / s.r;
+                    di = (jp_i * coef_p[k] + jt_i * coef_t[k]) * inv;
+                    rhs = -(res[k] + jp_i * off_p[k] + jt_i * off_t[k]) * inv;
+                    lo = 0.0;
+                    up_ = 0.0;
+                    if has_m {
+                        lo = (jp_m * coef_p[k - 1] + jt_m * coef_t[k - 1]) * inv;
+                        rhs -= (jp_m * off_p[k - 1] + jt_m * off_t[k - 1]) * inv;
+                    }
+                    if has_p {
+                        up_ = (jp_p * coef_p[k + 1] + jt_p * coef_t[k + 1]) * inv;
+                        rhs -= (jp_p * off_p[k + 1] + jt_p * off_t[k + 1]) * inv;
+                    }
+                    jyr = jy * inv;
+                }
+                Cavitation::Reynolds => {
+                    // Semismooth Newton on min(p - p_c, R) (primal-dual active
+                    // set): it moves the whole rupture front in one step where
+                    // the smoother Fischer-Burmeister form creeps node by node.
+                    let a = (p[i] - c.p_cav) / s.p;
+                    let b = res[k] / s.rc;
+                    if a <= b {
+                        di = 1.0 / s.p;
+                        lo = 0.0;
+                        up_ = 0.0;
+                        rhs = -a;
+                        jyr = 0.0;
+                    } else {
+                        let inv = 1.0 / s.rc;
+                        di = jp_i * inv;
+                        lo = if has_m { jp_m * inv } else { 0.0 };
+                        up_ = if has_p { jp_p * inv } else { 0.0 };
+                        rhs = -b;
+                        jyr = jy * inv;
+                    }
+                }
+                Cavitation::HalfSommerfeld => {
+                    let inv = 1.0 / s.r;
+                    di = jp_i * inv;
+                    lo = if has_m { jp_m * inv } else { 0.0 };
+                    up_ = if has_p { jp_p * inv } else { 0.0 };
+                    rhs = -res[k] * inv;
+                    jyr = jy * inv;
+                }
+            }
+            if !di.is_finite() {
+                di = 0.0;
+            }
+            if has_m {
+                lower[k - 1] = lo;
+            }
+            diag[k] = di;
+            if has_p {
+                upper[k] = up_;
+            }
+            rhs1[k] = rhs;
+            jyv[k] = jyr;
+        }
+    }
+
     fn newton<A: Fn(f64) -> (f64, f64)>(
         &mut self,
         c: &StepConditions,
@@ -673,12 +888,20 @@ impl FilmSolver {
         let m = n - 2;
         let mode = self.settings.cavitation;
         let tol = self.settings.tolerance;
-        let dx = self.grid.dx;
         let inv_dt = if c.dt.is_finite() { 1.0 / c.dt } else { 0.0 };
         self.apply_boundaries(c, state);
         let mut report = SolveReport::default();
         let mut merit_prev = f64::INFINITY;
         let mut stalled = 0usize;
+        // JFO trials are projected onto the box the solution lies in (p >= p_cav,
+        // 0 <= theta <= 1). The Fischer-Burmeister linearisation at a node on the
+        // cavitation boundary fixes one variable and lets the other overshoot (theta
+        // to 1.7 as a node refills); cut back to the box, the next iteration starts
+        // from the boundary point and the front settles in 1-2 iterations instead of
+        // 4-5. The solution is a fixed point of the projection; a projected trial
+        // must still decrease the merit, and the first one that does not switches
+        // the projection off for the rest of the solve.
+        let mut project = mode == Cavitation::Jfo;
         // Scales and merit of `state` when the workspace already holds its evaluation
         // (the line search evaluated the trial that became `state`).
         let mut carried: Option<(Scales, (f64, f64, f64, f64))> = None;
@@ -735,7 +958,6 @@ impl FilmSolver {
             merit_prev = merit;
 
             // ---- assemble the reduced (Schur) tridiagonal system ----
-            let u = c.u;
             for k in 0..m {
                 let i = k + 1;
                 // Per-node elimination: dp = coef_p z + off_p, dtheta = coef_t z + off_t.
@@ -775,126 +997,7 @@ impl FilmSolver {
                     }
                 }
             }
-            // Jacobian of the mass residual, row by row.
-            for k in 0..m {
-                let i = k + 1;
-                let fl = i - 1; // face on the left
-                let fr = i; // face on the right
-                let kl = self.cp_face[fl] * 0.5 * (self.roe[fl] + self.roe[fl + 1]);
-                let kr = self.cp_face[fr] * 0.5 * (self.roe[fr] + self.roe[fr + 1]);
-                let dpl = (state.p[i] - state.p[i - 1]) / dx;
-                let dpr = (state.p[i + 1] - state.p[i]) / dx;
-                let upl = if u >= 0.0 { i - 1 } else { i };
-                let upr = if u >= 0.0 { i } else { i + 1 };
-                let cl = 0.5 * u * self.g_face[fl];
-                let cr = 0.5 * u * self.g_face[fr];
-                // d q_l / d p_{i-1}, d p_i ; d q_r / d p_i, d p_{i+1}
-                let mut dql_dpm = kl / dx - self.cp_face[fl] * 0.5 * self.droe[i - 1] * dpl;
-                let mut dql_dpi = -kl / dx - self.cp_face[fl] * 0.5 * self.droe[i] * dpl;
-                let mut dqr_dpi = kr / dx - self.cp_face[fr] * 0.5 * self.droe[i] * dpr;
-                let mut dqr_dpp = -kr / dx - self.cp_face[fr] * 0.5 * self.droe[i + 1] * dpr;
-                if upl == i - 1 {
-                    dql_dpm += cl * self.drho[i - 1] * state.theta[i - 1];
-                } else {
-                    dql_dpi += cl * self.drho[i] * state.theta[i];
-                }
-                if upr == i {
-                    dqr_dpi += cr * self.drho[i] * state.theta[i];
-                } else {
-                    dqr_dpp += cr * self.drho[i + 1] * state.theta[i + 1];
-                }
-                let jp_m = -dql_dpm;
-                let jp_i =
-                    dqr_dpi - dql_dpi + dx * inv_dt * state.theta[i] * self.ht[i] * self.drho[i];
-                let jp_p = dqr_dpp;
-                // theta derivatives (only interior thetas are unknowns)
-                let mut jt_m = 0.0;
-                let mut jt_i = dx * inv_dt * self.rho[i] * self.ht[i];
-                let mut jt_p = 0.0;
-                if upl == i - 1 {
-                    jt_m -= cl * self.rho[i - 1];
-                } else {
-                    jt_i -= cl * self.rho[i];
-                }
-                if upr == i {
-                    jt_i += cr * self.rho[i];
-                } else {
-                    jt_p += cr * self.rho[i + 1];
-                }
-                // d R / d h_m
-                let thl = state.theta[upl] * self.rho[upl];
-                let thr = state.theta[upr] * self.rho[upr];
-                let dqr_dh = -self.dcp_face[fr] * 0.5 * (self.roe[fr] + self.roe[fr + 1]) * dpr
-                    + 0.5 * u * self.dg_face[fr] * thr;
-                let dql_dh = -self.dcp_face[fl] * 0.5 * (self.roe[fl] + self.roe[fl + 1]) * dpl
-                    + 0.5 * u * self.dg_face[fl] * thl;
-                let jh = dqr_dh - dql_dh + dx * inv_dt * self.rho[i] * state.theta[i] * self.dht[i];
-                let jy = jh * state.h_m;
-
-                let has_m = k > 0;
-                let has_p = k + 1 < m;
-                // Combine into the row of the reduced system.
-                let (mut lo, mut di, mut up_, mut rhs, jyr);
-                match mode {
-                    Cavitation::Jfo => {
-                        let inv = 1.0 / s.r;
-                        di = (jp_i * self.coef_p[k] + jt_i * self.coef_t[k]) * inv;
-                        rhs = -(self.res[k] + jp_i * self.off_p[k] + jt_i * self.off_t[k]) * inv;
-                        lo = 0.0;
-                        up_ = 0.0;
-                        if has_m {
-                            lo = (jp_m * self.coef_p[k - 1] + jt_m * self.coef_t[k - 1]) * inv;
-                            rhs -= (jp_m * self.off_p[k - 1] + jt_m * self.off_t[k - 1]) * inv;
-                        }
-                        if has_p {
-                            up_ = (jp_p * self.coef_p[k + 1] + jt_p * self.coef_t[k + 1]) * inv;
-                            rhs -= (jp_p * self.off_p[k + 1] + jt_p * self.off_t[k + 1]) * inv;
-                        }
-                        jyr = jy * inv;
-                    }
-                    Cavitation::Reynolds => {
-                        // Semismooth Newton on min(p - p_c, R) (primal-dual active
-                        // set): it moves the whole rupture front in one step where
-                        // the smoother Fischer-Burmeister form creeps node by node.
-                        let a = (state.p[i] - c.p_cav) / s.p;
-                        let b = self.res[k] / s.rc;
-                        if a <= b {
-                            di = 1.0 / s.p;
-                            lo = 0.0;
-                            up_ = 0.0;
-                            rhs = -a;
-                            jyr = 0.0;
-                        } else {
-                            let inv = 1.0 / s.rc;
-                            di = jp_i * inv;
-                            lo = if has_m { jp_m * inv } else { 0.0 };
-                            up_ = if has_p { jp_p * inv } else { 0.0 };
-                            rhs = -b;
-                            jyr = jy * inv;
-                        }
-                    }
-                    Cavitation::HalfSommerfeld => {
-                        let inv = 1.0 / s.r;
-                        di = jp_i * inv;
-                        lo = if has_m { jp_m * inv } else { 0.0 };
-                        up_ = if has_p { jp_p * inv } else { 0.0 };
-                        rhs = -self.res[k] * inv;
-                        jyr = jy * inv;
-                    }
-                }
-                if !di.is_finite() {
-                    di = 0.0;
-                }
-                if k > 0 {
-                    self.tri.lower[k - 1] = lo;
-                }
-                self.tri.diag[k] = di;
-                if k + 1 < m {
-                    self.tri.upper[k] = up_;
-                }
-                self.rhs1[k] = rhs;
-                self.jy[k] = jyr;
-            }
+            self.assemble_rows(c, state, &s, inv_dt);
             if self.tri.factor().is_err() {
                 report.singular = true;
                 break;
@@ -937,14 +1040,22 @@ impl FilmSolver {
             let mut alpha = 1.0;
             let mut accepted = false;
             let h0 = state.h_m;
-            for _ in 0..12 {
+            for _ in 0..13 {
                 for k in 0..m {
                     let i = k + 1;
-                    trial.p[i] =
-                        state.p[i] + alpha * (self.coef_p[k] * self.rhs1[k] + self.off_p[k]);
+                    let p = state.p[i] + alpha * (self.coef_p[k] * self.rhs1[k] + self.off_p[k]);
                     if mode == Cavitation::Jfo {
-                        trial.theta[i] = state.theta[i]
+                        let t = state.theta[i]
                             + alpha * (self.coef_t[k] * self.rhs1[k] + self.off_t[k]);
+                        if project {
+                            trial.p[i] = p.max(c.p_cav);
+                            trial.theta[i] = t.clamp(0.0, 1.0);
+                        } else {
+                            trial.p[i] = p;
+                            trial.theta[i] = t;
+                        }
+                    } else {
+                        trial.p[i] = p;
                     }
                 }
                 trial.h_m = h0 * (alpha * dy).exp();
@@ -966,6 +1077,12 @@ impl FilmSolver {
                 {
                     accepted = true;
                     break;
+                }
+                if project {
+                    // The projected step did not descend: from here on this solve
+                    // takes plain Newton steps, starting again at the full step.
+                    project = false;
+                    continue;
                 }
                 alpha *= 0.5;
             }
@@ -1071,9 +1188,25 @@ impl FilmSolver {
         }
     }
 
+    /// Viscosity at each node of `state` [Pa s] (the values the film evaluation
+    /// used; evaluated here if the last evaluation was of another state).
+    pub fn node_viscosity(&mut self, c: &StepConditions, state: &FilmState) -> &[f64] {
+        if !self.evaluated.matches(c, state) {
+            self.evaluate(c, state);
+        }
+        &self.eta
+    }
+
     /// Stored mass rho theta h_T at each node of a solved state [kg/m^2], the
     /// `mass_prev` of the next step.
     pub fn stored_mass(&self, c: &StepConditions, state: &FilmState, out: &mut [f64]) {
+        if self.evaluated.matches(c, state) {
+            // The same products the evaluation of this state formed.
+            for (i, o) in out.iter_mut().enumerate() {
+                *o = self.rho[i] * state.theta[i] * self.ht[i];
+            }
+            return;
+        }
         let sigma = self.rough.sigma_m;
         for (i, o) in out.iter_mut().enumerate() {
             let h = state.h_m + self.grid.hs_node[i];
