@@ -13,11 +13,16 @@ use ringpack::film::{FilmSolver, FilmState, StepConditions};
 use ringpack::model::Case;
 use std::time::Duration;
 
-/// The default case, `{}` resolved as the service and the CLI resolve it.
-fn default_case() -> Case {
-    ringpack::request::resolve(&ringpack::request::parse("{}").unwrap())
+/// The case of a request body, resolved as the service and the CLI resolve it.
+fn case_of(body: &str) -> Case {
+    ringpack::request::resolve(&ringpack::request::parse(body).unwrap())
         .unwrap()
         .case
+}
+
+/// The default case, `{}` (coupled gas model).
+fn default_case() -> Case {
+    case_of("{}")
 }
 
 /// Everything one crank step needs, set up as [`ringpack::cycle::run`] sets it up.
@@ -77,7 +82,8 @@ impl StepSetup {
             .lubricant
             .at_temperature(case.liner_temperature.at(s, geo.stroke_m()));
         let u = -geo.piston_velocity(crank, self.grid.omega);
-        let pr = gas_rule::pressures(&case.gas, &case.cylinder_pressure, crank);
+        let pr = gas_rule::pressures(&case.gas, &case.cylinder_pressure, crank)
+            .expect("the single-step benchmarks run the uncoupled rule");
         let c = StepConditions {
             oil: &oil,
             u,
@@ -136,6 +142,11 @@ fn bench_cycle(c: &mut Criterion) {
     c.bench_function(&format!("one cycle (cold start, {n_steps} steps)"), |b| {
         b.iter(|| ringpack::cycle::run(black_box(&one)))
     });
+    let mut one_uncoupled = case_of(r#"{"solver":{"gas_model":"uncoupled"}}"#);
+    one_uncoupled.solver.max_cycles = 1;
+    c.bench_function("one cycle, uncoupled gas rule (cold start)", |b| {
+        b.iter(|| ringpack::cycle::run(black_box(&one_uncoupled)))
+    });
 
     c.bench_function("run to periodicity (default)", |b| {
         b.iter(|| ringpack::cycle::run(black_box(&case)))
@@ -144,11 +155,13 @@ fn bench_cycle(c: &mut Criterion) {
     // One step at mid-stroke of the intake stroke (crank 450 deg = 90 deg after the
     // gas-exchange TDC) and one just after the gas-exchange TDC, each warm-started
     // from the march of the preceding steps (backward Euler in the storage term).
-    let grid = time_grid(&case);
+    // The film step alone: the uncoupled rule gives its pressures.
+    let film_case = case_of(r#"{"solver":{"gas_model":"uncoupled"}}"#);
+    let grid = time_grid(&film_case);
     for (what, deg) in [("mid-stroke", 450.0), ("gas-exchange TDC", 362.0)] {
-        let k = grid.nearest(deg, case.geometry.strokes.cycle_deg());
+        let k = grid.nearest(deg, film_case.geometry.strokes.cycle_deg());
         let name = format!("single step, {what} ({:.1} deg)", grid.crank_deg[k]);
-        let mut setup = StepSetup::new(case.clone());
+        let mut setup = StepSetup::new(film_case.clone());
         setup.march_to(k);
         let start = setup.state.clone();
         let mass = setup.mass_prev.clone();

@@ -1156,7 +1156,7 @@ fn preset_plots(img: &Path, preset: &str, run: &Run) -> Res<String> {
                 name: "below the ring",
                 dashed: false,
                 x: &tr.crank_deg,
-                y: &tr.below_ring_pressure_bar,
+                y: &tr.second_land_pressure_bar,
                 color: BLUE,
             },
         ],

@@ -8,6 +8,7 @@ pub mod contact;
 pub mod cycle;
 pub mod engine;
 pub mod film;
+pub mod gas;
 pub mod lubricant;
 pub mod model;
 pub mod presets;

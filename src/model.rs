@@ -48,10 +48,19 @@ impl Surfaces {
     }
 }
 
-/// The pressures around the ring, before the gas-flow model exists: the
-/// documented uncoupled rule of DESIGN item 12's predecessor.
+/// Where the pressures around the ring come from.
 #[derive(Debug, Clone, PartialEq)]
 pub enum GasRule {
+    /// The ring-pack gas-flow model (DESIGN items 11-12, [`crate::gas`]): the top
+    /// land, groove and second-land pressures and the ring's lift, solved with the
+    /// film at every step.
+    Coupled {
+        /// The pack.
+        pack: crate::gas::RingPack,
+        /// Crankcase (or scavenge-space) pressure [Pa].
+        crankcase_pressure_pa: f64,
+    },
+    /// The documented uncoupled rule (the pressures without a gas-flow model).
     /// Above and behind the ring: cylinder pressure. Below: the crankcase pressure
     /// plus `below_fraction` of the cylinder pressure's excess over it,
     /// p_below = p_cc + f (p_cyl - p_cc), or the given trace.
@@ -90,6 +99,9 @@ pub struct SolverSettings {
     pub film_tolerance: f64,
     /// Newton iteration limit of each film solve.
     pub film_max_iterations: usize,
+    /// Largest sub-step of the gas model [deg] (the gas and the ring lift are
+    /// stepped finer than the film).
+    pub gas_substep_deg: f64,
 }
 
 /// One case: everything the cycle needs.

@@ -136,6 +136,46 @@ pub struct SurfacePreset {
     pub boundary_shear_coefficient: f64,
 }
 
+/// The ring pack around the top ring, for the gas-flow model (boundary units; see
+/// [`crate::gas::pack`]). The second ring and the oil ring are pack data; the top
+/// ring's section and gap come from the design.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PackPreset {
+    /// Axial heights of the top, second and third lands [mm].
+    pub land_height_mm: [f64; 3],
+    /// Radial piston-to-liner clearance of the top, second and third lands, hot
+    /// [mm].
+    pub land_clearance_mm: [f64; 3],
+    /// Radial depth of the groove space behind the top and the second ring [mm].
+    pub groove_back_depth_mm: [f64; 2],
+    /// Axial side clearance of the top and the second ring in their grooves [um].
+    pub side_clearance_um: [f64; 2],
+    /// Second ring: axial height [mm].
+    pub second_ring_axial_height_mm: f64,
+    /// Second ring: radial width [mm].
+    pub second_ring_radial_width_mm: f64,
+    /// Second ring: end gap in the running engine [mm].
+    pub second_ring_hot_gap_mm: f64,
+    /// Oil ring (or the rings below the second, lumped): end gap in the running
+    /// engine [mm].
+    pub oil_ring_hot_gap_mm: f64,
+    /// Discharge coefficient of every orifice [-].
+    pub discharge_coefficient: f64,
+    /// Piston temperature, the temperature of the gas in the crevices [C].
+    pub piston_temperature_c: f64,
+    /// Running temperature of the top ring, for its thermal gap closure [C].
+    pub top_ring_temperature_c: f64,
+    /// Thermal expansion coefficient of the top ring [1/K].
+    pub ring_expansion_per_k: f64,
+    /// Thermal expansion coefficient of the liner [1/K].
+    pub liner_expansion_per_k: f64,
+    /// Share of the top ring's radial width over which its flank clearances hold
+    /// oil (squeeze damping of the lift) [-].
+    pub flank_wetted_fraction: f64,
+    /// Leakage gap of a flank the ring sits on (surface roughness) [um].
+    pub seated_flank_gap_um: f64,
+}
+
 /// One built-in engine.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Preset {
@@ -165,6 +205,8 @@ pub struct Preset {
     pub design: DesignPreset,
     /// Default operating point.
     pub operating: OperatingPreset,
+    /// The ring pack for the gas-flow model.
+    pub pack: PackPreset,
     /// Every modelling choice the seeds do not fix.
     pub notes: &'static [&'static str],
 }
@@ -291,8 +333,27 @@ pub fn turnbull2021_si() -> Preset {
             below_ring_pressure_fraction: 0.25,
             crankcase_pressure_bar: 1.0,
         },
+        pack: PackPreset {
+            land_height_mm: [6.0, 4.5, 3.5],
+            land_clearance_mm: [0.30, 0.20, 0.30],
+            groove_back_depth_mm: [0.4, 0.4],
+            side_clearance_um: [40.0, 40.0],
+            second_ring_axial_height_mm: 1.5,
+            second_ring_radial_width_mm: 3.5,
+            second_ring_hot_gap_mm: 0.50,
+            oil_ring_hot_gap_mm: 0.80,
+            discharge_coefficient: 0.7,
+            piston_temperature_c: 200.0,
+            top_ring_temperature_c: 170.0,
+            ring_expansion_per_k: 11.5e-6,
+            liner_expansion_per_k: 11.0e-6,
+            flank_wetted_fraction: 0.25,
+            seated_flank_gap_um: 1.0,
+        },
         notes: &[
             "Geometry, materials, lubricant and roughness parameters: seed 000 Table 1.",
+            "Ring pack for the gas model (seed 000 models the top ring's crevices only and gives no pack dimensions): lands 6 / 4.5 / 3.5 mm high with hot clearances 0.30 / 0.15 / 0.15 mm, 0.4 mm deep groove backs, 40 um side clearances, a 1.5 x 3.5 mm second ring with a 0.40 mm running gap, an oil ring with a 0.35 mm running gap; typical of an 89 mm SI piston.",
+            "Design end gap 0.3 mm is the cold gap; the hot gap follows from a 170 C top ring (steel, 11.5e-6 1/K) in a cast-iron liner (11e-6 1/K) at its mean temperature; crevice gas at the piston's 200 C.",
             "Tension 11.5 N: the free gap of 10.5 mm closed to 0.3 mm in the bore (uniform-pressure curved beam, E = 203 GPa, 1.15 x 3.5 mm).",
             "Cylinder pressure: seed 000 Fig. 4(a) gives a curve, not numbers; a single-zone Wiebe model calibrated to a 65 bar peak (typical naturally aspirated SI at full load), compression ratio 10.5 assumed.",
             "Liner temperature: seed 000 Fig. 4(b) shows the top-to-bottom variation without numbers; linear 135 C at the ring's TDC to 95 C at BDC assumed.",
@@ -355,7 +416,25 @@ pub fn diesel_95x117() -> Preset {
             below_ring_pressure_fraction: 0.2,
             crankcase_pressure_bar: 1.0,
         },
+        pack: PackPreset {
+            land_height_mm: [12.0, 6.0, 5.0],
+            land_clearance_mm: [0.35, 0.20, 0.20],
+            groove_back_depth_mm: [0.5, 0.5],
+            side_clearance_um: [60.0, 50.0],
+            second_ring_axial_height_mm: 2.0,
+            second_ring_radial_width_mm: 4.0,
+            second_ring_hot_gap_mm: 0.50,
+            oil_ring_hot_gap_mm: 0.40,
+            discharge_coefficient: 0.7,
+            piston_temperature_c: 250.0,
+            top_ring_temperature_c: 200.0,
+            ring_expansion_per_k: 1.15e-5,
+            liner_expansion_per_k: 11.0e-6,
+            flank_wetted_fraction: 0.25,
+            seated_flank_gap_um: 1.0,
+        },
         notes: &[
+            "Ring pack for the gas model: seed 001 names the chambers and throttles (assumptions 4-7) and the ring temperatures and expansion (Table 2: top ring 200 C, 1.15e-5 1/K) but no dimensions; lands 12 / 6 / 5 mm high with hot clearances 0.35 / 0.20 / 0.20 mm, 60 / 50 um side clearances, a 2 x 4 mm second ring with a 0.50 mm running gap, an oil ring with a 0.40 mm running gap, piston at 250 C: typical of a 95 mm diesel piston.",
             "Bore, stroke and speed range (800-7000 rpm): Table 1; liner and ring moduli and roughness: Table 2; Vogel constants: Table 4; density: Table 3.",
             "Connecting rod 200 mm: not in the seed (rod/crank ratio 3.4 assumed).",
             "Ring 2.5 x 4.4 mm (24.6 g in steel, below the 30.6 g top-ring mass of Table 2, which includes a keystone section we do not model); tension 30 N and crown 20 um assumed.",
@@ -419,7 +498,25 @@ pub fn wolff_marine_2s() -> Preset {
             below_ring_pressure_fraction: 0.3,
             crankcase_pressure_bar: 3.85,
         },
+        pack: PackPreset {
+            land_height_mm: [30.0, 25.0, 25.0],
+            land_clearance_mm: [1.5, 1.2, 1.2],
+            groove_back_depth_mm: [2.0, 2.0],
+            side_clearance_um: [300.0, 300.0],
+            second_ring_axial_height_mm: 16.0,
+            second_ring_radial_width_mm: 18.0,
+            second_ring_hot_gap_mm: 2.5,
+            oil_ring_hot_gap_mm: 2.5,
+            discharge_coefficient: 0.7,
+            piston_temperature_c: 250.0,
+            top_ring_temperature_c: 220.0,
+            ring_expansion_per_k: 10.5e-6,
+            liner_expansion_per_k: 11.0e-6,
+            flank_wetted_fraction: 0.25,
+            seated_flank_gap_um: 2.0,
+        },
         notes: &[
+            "Ring pack for the gas model: seed 002 Fig. 2 has four rings and nine volumes but gives no dimensions; here the top and second ring with their grooves and lands, and rings 3 and 4 lumped into one orifice (running gap 2.5 mm) into the scavenge space. Lands 30 / 25 / 25 mm high with hot clearances 1.5 / 1.2 / 1.2 mm, 0.3 mm side clearances, cast-iron rings (10.5e-6 1/K) at 220 C in a cast-iron liner, piston at 250 C: assumed, typical of a 580 mm crosshead piston.",
             "Bore, stroke, speed: Table 1. Load points (Table 2 and text): 25/50/75/100 % at 66/83/95/105 rpm, scavenge 1.36/2.14/2.99/3.85 bar, peak pressure 83/112/141/156 bar: set operating.speed_rpm, operating.intake_pressure_bar and operating.peak_pressure_bar.",
             "Crank angle: 0 = TDC (seed 002 counts from BDC; its 180 deg is our 0).",
             "Connecting rod 2900 mm, compression ratio 15 (effective, with late exhaust closure), port timing (closure 250, opening 110 deg): not in the seed; typical of long-stroke crosshead engines.",

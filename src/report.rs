@@ -7,6 +7,10 @@ use crate::cycle::CycleResult;
 use crate::request::{Resolved, ResolvedDesign};
 use serde::Serialize;
 
+/// Density of the gas at the standard condition of `blowby_l_per_min`,
+/// 101.325 kPa and 20 C, with R = 287 J/(kg K) [kg/m^3].
+pub const STANDARD_GAS_DENSITY_KG_M3: f64 = 101_325.0 / (287.0 * 293.15);
+
 /// Headline figures of the periodic cycle.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct SummaryOut {
@@ -34,6 +38,24 @@ pub struct SummaryOut {
     pub mid_stroke_film_um: f64,
     /// Largest film pressure [bar].
     pub max_film_pressure_bar: f64,
+    /// End gap of the top ring in the running engine [mm] (the cold design gap
+    /// less its thermal closure).
+    pub hot_end_gap_mm: f64,
+    /// Net gas mass into the crankcase per cycle [mg] (null with the uncoupled gas
+    /// rule, as are the other gas figures).
+    pub blowby_mg_per_cycle: Option<f64>,
+    /// Blow-by of this cylinder as a volume flow of gas at 101.325 kPa and 20 C
+    /// [L/min].
+    pub blowby_l_per_min: Option<f64>,
+    /// Cycle-mean throttling power of the gas leaking past the top ring [W]
+    /// (seed 000 eq 14).
+    pub gas_leakage_power_w: Option<f64>,
+    /// Friction power plus gas leakage power [W].
+    pub total_loss_power_w: Option<f64>,
+    /// Largest lift of the top ring off its groove's lower flank [um].
+    pub max_ring_lift_um: Option<f64>,
+    /// Share of the cycle the top ring spends off its lower flank [-].
+    pub ring_lifted_share: Option<f64>,
 }
 
 /// Traces over the cycle at the crank step.
@@ -53,10 +75,19 @@ pub struct TracesOut {
     pub friction_power_w: Vec<f64>,
     /// [bar]
     pub cylinder_pressure_bar: Vec<f64>,
-    /// [bar]
+    /// Above the ring (the top land) [bar].
+    pub top_land_pressure_bar: Vec<f64>,
+    /// Behind the ring (the top groove) [bar].
     pub back_pressure_bar: Vec<f64>,
-    /// [bar]
-    pub below_ring_pressure_bar: Vec<f64>,
+    /// Below the ring (the second land) [bar].
+    pub second_land_pressure_bar: Vec<f64>,
+    /// Gas flow into the crankcase [mg/s] (zero with the uncoupled rule).
+    pub blowby_mg_per_s: Vec<f64>,
+    /// Gas flow past the top ring, end gap and groove, + toward the crankcase
+    /// [mg/s].
+    pub top_ring_leak_mg_per_s: Vec<f64>,
+    /// Lift of the top ring off its groove's lower flank [um].
+    pub ring_lift_um: Vec<f64>,
     /// [N]
     pub asperity_load_n: Vec<f64>,
     /// [N]
@@ -96,6 +127,15 @@ pub struct DiagnosticsOut {
     pub newton_iterations: usize,
     /// Mean per step.
     pub mean_newton_iterations_per_step: f64,
+    /// Gas mass balance of the last cycle, |in - out - change stored| / flow
+    /// (null with the uncoupled rule).
+    pub gas_mass_balance_residual: Option<f64>,
+    /// Steps whose gas step did not converge (last cycle).
+    pub gas_failed_steps: usize,
+    /// Most film-gas coupling iterations of one step (last cycle).
+    pub max_coupling_iterations: usize,
+    /// Largest relative friction change in a step's last coupling iteration.
+    pub max_coupling_residual: f64,
 }
 
 /// The response.
@@ -130,8 +170,12 @@ pub fn response(r: &Resolved, out: &CycleResult, wall_ms: f64) -> EvalResponse {
             boundary_friction_n: col(&|x| x.boundary_friction_n),
             friction_power_w: col(&|x| x.friction_power_w),
             cylinder_pressure_bar: col(&|x| x.cylinder_pressure_pa * 1e-5),
+            top_land_pressure_bar: col(&|x| x.above_pressure_pa * 1e-5),
             back_pressure_bar: col(&|x| x.back_pressure_pa * 1e-5),
-            below_ring_pressure_bar: col(&|x| x.below_pressure_pa * 1e-5),
+            second_land_pressure_bar: col(&|x| x.below_pressure_pa * 1e-5),
+            blowby_mg_per_s: col(&|x| x.blowby_kg_s * 1e6),
+            top_ring_leak_mg_per_s: col(&|x| x.top_ring_leak_kg_s * 1e6),
+            ring_lift_um: col(&|x| x.ring_lift_m * 1e6),
             asperity_load_n: col(&|x| x.asperity_load_n),
             film_load_n: col(&|x| x.film_load_n),
             liner_temperature_c: col(&|x| x.liner_temperature_k - 273.15),
@@ -154,6 +198,17 @@ pub fn response(r: &Resolved, out: &CycleResult, wall_ms: f64) -> EvalResponse {
             peak_friction_crank_deg: s.peak_friction_crank_deg,
             mid_stroke_film_um: s.mid_stroke_film_m * 1e6,
             max_film_pressure_bar: s.max_film_pressure_pa * 1e-5,
+            hot_end_gap_mm: r.case.ring.end_gap_m * 1e3,
+            blowby_mg_per_cycle: s.gas.map(|g| g.blowby_kg_per_cycle * 1e6),
+            blowby_l_per_min: s.gas.map(|g| {
+                let cycles_per_min =
+                    r.case.speed_rpm / (r.case.geometry.strokes.cycle_deg() / 360.0);
+                g.blowby_kg_per_cycle * cycles_per_min / STANDARD_GAS_DENSITY_KG_M3 * 1e3
+            }),
+            gas_leakage_power_w: s.gas.map(|g| g.gas_leakage_power_w),
+            total_loss_power_w: s.gas.map(|g| g.gas_leakage_power_w + s.friction_power_w),
+            max_ring_lift_um: s.gas.map(|g| g.max_ring_lift_m * 1e6),
+            ring_lifted_share: s.gas.map(|g| g.ring_lifted_share),
         },
         traces,
         diagnostics: DiagnosticsOut {
@@ -170,6 +225,10 @@ pub fn response(r: &Resolved, out: &CycleResult, wall_ms: f64) -> EvalResponse {
             max_load_residual: d.max_load_residual,
             newton_iterations: d.newton_iterations,
             mean_newton_iterations_per_step: d.mean_newton_iterations_per_step,
+            gas_mass_balance_residual: d.gas_mass_balance_residual,
+            gas_failed_steps: d.gas_failed_steps,
+            max_coupling_iterations: d.max_coupling_iterations,
+            max_coupling_residual: d.max_coupling_residual,
         },
     }
 }

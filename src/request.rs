@@ -171,6 +171,10 @@ pub struct OperatingInput {
     pub crankcase_pressure_bar: Option<f64>,
     /// A below-ring pressure trace instead of the fraction.
     pub below_ring_pressure_trace: Option<TraceInput>,
+    /// Running temperature of the top ring, for its thermal gap closure [deg C].
+    pub ring_temperature_c: Option<f64>,
+    /// Piston temperature, the temperature of the gas in the ring pack [deg C].
+    pub piston_temperature_c: Option<f64>,
 }
 
 /// Solver settings, boundary units.
@@ -195,6 +199,21 @@ pub struct SolverInput {
     pub periodic_tolerance: Option<f64>,
     /// Cavitation pressure [kPa, absolute].
     pub cavitation_pressure_kpa: Option<f64>,
+    /// `coupled` (default: the ring-pack gas-flow model) or `uncoupled` (the
+    /// pressure rule without gas flow).
+    pub gas_model: Option<GasModelInput>,
+    /// Largest sub-step of the gas model [deg].
+    pub gas_substep_deg: Option<f64>,
+}
+
+/// Gas model names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GasModelInput {
+    /// The ring-pack gas-flow model.
+    Coupled,
+    /// The uncoupled pressure rule.
+    Uncoupled,
 }
 
 /// Cavitation option names.
@@ -243,6 +262,11 @@ pub const DEFAULT_CRANK_STEP_DEG: f64 = 1.0;
 pub const DEFAULT_MID_STROKE_STEP_RATIO: f64 = 6.0;
 /// Largest mid-stroke crank step [deg].
 pub const MAX_MID_STROKE_STEP_DEG: f64 = 20.0;
+/// Isentropic exponent of the ring-pack gas (burnt gas near the piston's
+/// temperature) [-].
+pub const GAS_GAMMA: f64 = 1.35;
+/// Gas constant of the ring-pack gas [J/(kg K)].
+pub const GAS_CONSTANT: f64 = 287.0;
 /// Default nodes across the face.
 pub const DEFAULT_AXIAL_NODES: usize = 61;
 
@@ -571,6 +595,100 @@ pub fn resolve(req: &EvalRequest) -> Result<Resolved, InputError> {
         None => None,
     };
 
+    // ---- ring pack: the hot end gap, the gas model ----
+    let pk = preset.pack;
+    let ring_t_c = check(
+        "operating.ring_temperature_c",
+        op.ring_temperature_c.unwrap_or(pk.top_ring_temperature_c),
+        -40.0,
+        500.0,
+        "C",
+    )?;
+    let piston_t_c = check(
+        "operating.piston_temperature_c",
+        op.piston_temperature_c.unwrap_or(pk.piston_temperature_c),
+        -40.0,
+        600.0,
+        "C",
+    )?;
+    let liner_mean_c = liner_temperature.mean_k(geometry.stroke_m()) - 273.15;
+    // Thermal closure of the gap from assembly at 20 C (DESIGN item 5).
+    let hot_gap_m = crate::ring::elastic::hot_gap(
+        gap_mm * 1e-3,
+        bore,
+        pk.liner_expansion_per_k,
+        liner_mean_c - 20.0,
+        pk.ring_expansion_per_k,
+        ring_t_c - 20.0,
+    );
+    let closure_mm = gap_mm - hot_gap_m * 1e3;
+    if hot_gap_m <= 0.0 {
+        return Err(InputError::other(
+            "design.end_gap_mm",
+            Some(fmt_num(gap_mm)),
+            &format!("> {} mm (the thermal closure)", fmt_num(closure_mm)),
+            format!(
+                "design.end_gap_mm = {} mm: the ring butts. Its ends close by {} mm from 20 C \
+                 to running (ring at {} C, liner at {} C on average), so the cold gap must be \
+                 above {} mm",
+                fmt_num(gap_mm),
+                fmt_num(closure_mm),
+                fmt_num(ring_t_c),
+                fmt_num(liner_mean_c),
+                fmt_num(closure_mm)
+            ),
+        ));
+    }
+    let mut ring = ring;
+    ring.end_gap_m = hot_gap_m;
+    let gas_model = sv.gas_model.unwrap_or(GasModelInput::Coupled);
+    let pack = {
+        let a1 = preset.ring_radial_thickness_mm * 1e-3;
+        let b1 = b_mm * 1e-3;
+        let s1 = pk.side_clearance_um[0] * 1e-6;
+        let s2 = pk.side_clearance_um[1] * 1e-6;
+        let a2 = pk.second_ring_radial_width_mm * 1e-3;
+        let b2 = pk.second_ring_axial_height_mm * 1e-3;
+        let c = pk.land_clearance_mm.map(|v| v * 1e-3);
+        let h = pk.land_height_mm.map(|v| v * 1e-3);
+        let d = pk.groove_back_depth_mm.map(|v| v * 1e-3);
+        let pi = std::f64::consts::PI;
+        let land = |k: usize| pi * bore * c[k] * h[k];
+        let groove = |a: f64, b: f64, s: f64, depth: f64| {
+            pi * (bore - 2.0 * a - depth) * depth * (b + s) + pi * (bore - a) * a * s
+        };
+        crate::gas::RingPack {
+            bore_m: bore,
+            volumes_m3: [
+                land(0),
+                groove(a1, b1, s1, d[0]),
+                land(1),
+                groove(a2, b2, s2, d[1]),
+                land(2),
+            ],
+            land_clearance_m: c,
+            top: crate::gas::TopRingGroove {
+                side_clearance_m: s1,
+                radial_width_m: a1,
+                axial_height_m: b1,
+                mass_per_length_kg_m: preset.ring_density_kg_m3 * a1 * b1,
+                hot_gap_m,
+                wetted_flank_width_m: pk.flank_wetted_fraction * a1,
+            },
+            second_gap_m: pk.second_ring_hot_gap_mm * 1e-3,
+            second_side_clearance_m: s2,
+            second_radial_width_m: a2,
+            oil_gap_m: pk.oil_ring_hot_gap_mm * 1e-3,
+            discharge: pk.discharge_coefficient,
+            seated_gap_m: pk.seated_flank_gap_um * 1e-6,
+            gas: crate::gas::Gas::new(GAS_GAMMA, GAS_CONSTANT)
+                .expect("the built-in gas constants are valid"),
+            gas_temperature_k: piston_t_c + 273.15,
+        }
+    };
+    pack.validate()
+        .map_err(|m| InputError::other("preset", Some(preset.name.to_string()), "", m))?;
+
     // ---- solver ----
     let step = check(
         "solver.crank_step_deg",
@@ -624,6 +742,14 @@ pub fn resolve(req: &EvalRequest) -> Result<Resolved, InputError> {
         periodic_tolerance: ptol,
         film_tolerance: 1e-11,
         film_max_iterations: 60,
+        gas_substep_deg: check(
+            "solver.gas_substep_deg",
+            sv.gas_substep_deg
+                .unwrap_or(crate::gas::network::MAX_SUBSTEP_DEG),
+            0.01,
+            2.0,
+            "deg",
+        )?,
     };
     let surfaces = Surfaces {
         sigma_ring_m: surfaces_p.ring_roughness_um * 1e-6,
@@ -655,10 +781,16 @@ pub fn resolve(req: &EvalRequest) -> Result<Resolved, InputError> {
             profile,
             ring,
             surfaces,
-            gas: GasRule::Uncoupled {
-                below_fraction: fraction,
-                crankcase_pressure_pa: crankcase * 1e5,
-                below_trace,
+            gas: match gas_model {
+                GasModelInput::Coupled => GasRule::Coupled {
+                    pack,
+                    crankcase_pressure_pa: crankcase * 1e5,
+                },
+                GasModelInput::Uncoupled => GasRule::Uncoupled {
+                    below_fraction: fraction,
+                    crankcase_pressure_pa: crankcase * 1e5,
+                    below_trace,
+                },
             },
             oil_supply_m,
             solver,

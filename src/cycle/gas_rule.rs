@@ -21,10 +21,16 @@ pub struct RingPressures {
     pub below_pa: f64,
 }
 
-/// The pressures of `rule` at `crank_deg`.
-pub fn pressures(rule: &GasRule, cylinder: &PressureTrace, crank_deg: f64) -> RingPressures {
+/// The pressures of the uncoupled `rule` at `crank_deg`; `None` for the coupled
+/// gas model, whose pressures come from [`crate::gas`].
+pub fn pressures(
+    rule: &GasRule,
+    cylinder: &PressureTrace,
+    crank_deg: f64,
+) -> Option<RingPressures> {
     let p_cyl = cylinder.at(crank_deg);
     match rule {
+        GasRule::Coupled { .. } => None,
         GasRule::Uncoupled {
             below_fraction,
             crankcase_pressure_pa,
@@ -34,11 +40,11 @@ pub fn pressures(rule: &GasRule, cylinder: &PressureTrace, crank_deg: f64) -> Ri
                 Some(t) => t.at(crank_deg),
                 None => crankcase_pressure_pa + below_fraction * (p_cyl - crankcase_pressure_pa),
             };
-            RingPressures {
+            Some(RingPressures {
                 above_pa: p_cyl,
                 back_pa: p_cyl,
                 below_pa: below,
-            }
+            })
         }
     }
 }

@@ -64,6 +64,15 @@ pub fn solve_step(
     let mut out = bracketed(solver, c, state, &target);
     out.iterations += rep.iterations;
     out.used_fallback = true;
+    if !out.converged {
+        // No film in the allowed range balances the load (the pressure above the
+        // ring exceeds what presses it on the liner: radial collapse), or the search
+        // failed. What the search left is not a solution and may not even be finite
+        // (a film opened by orders of magnitude in one step carries an enormous
+        // squeeze pressure): keep the warm start instead, which is finite, and let
+        // the step be counted as failed.
+        solver.restore_state(state);
+    }
     out
 }
 

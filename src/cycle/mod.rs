@@ -22,7 +22,9 @@ pub mod summary;
 use crate::contact::{GreenwoodTripp, Roughness};
 use crate::film::friction::{friction, Asperities};
 use crate::film::{FilmGrid, FilmSettings, FilmSolver, FilmState, FlowRoughness, StepConditions};
-use crate::model::Case;
+use crate::gas::pack::{TOP_GAP, TOP_LOWER_FLANK, TO_CRANKCASE};
+use crate::gas::{GasState, GasStep, StepInput};
+use crate::model::{Case, GasRule};
 pub use crank_grid::CrankGrid;
 use load_balance::{solve_step, StepOutcome};
 use predictor::Predictor;
@@ -74,7 +76,38 @@ pub struct StepRecord {
     pub used_fallback: bool,
     /// Scaled load-balance residual.
     pub load_residual: f64,
+    /// Pressure above the ring (top land) [Pa].
+    pub above_pressure_pa: f64,
+    /// Lift of the top ring off its groove's lower flank [m] (0 uncoupled).
+    pub ring_lift_m: f64,
+    /// Gas flow into the crankcase at the end of the step [kg/s] (0 uncoupled).
+    pub blowby_kg_s: f64,
+    /// Gas flow past the top ring (end gap and groove) at the end of the step,
+    /// + toward the crankcase [kg/s] (0 uncoupled).
+    pub top_ring_leak_kg_s: f64,
+    /// Gas mass from the cylinder into the pack over the step [kg].
+    pub gas_in_kg: f64,
+    /// Gas mass from the pack into the crankcase over the step [kg].
+    pub gas_out_kg: f64,
+    /// Throttling energy lost at the top ring over the step [J] (seed 000 eq 14).
+    pub leakage_energy_j: f64,
+    /// Film-gas coupling iterations of the step.
+    pub coupling_iterations: usize,
+    /// Relative change of the friction on the ring in the last coupling
+    /// iteration (0 when the gas does not depend on it).
+    pub coupling_residual: f64,
+    /// The gas step converged.
+    pub gas_converged: bool,
 }
+
+/// Relative change of the ring friction below which the film-gas coupling of a
+/// step has converged [-].
+const COUPLING_TOLERANCE: f64 = 1e-6;
+/// Friction per unit circumference below which the coupling residual is taken
+/// relative to this floor instead [N/m].
+const COUPLING_FRICTION_FLOOR_N_PER_M: f64 = 1.0;
+/// Iteration limit of the film-gas coupling of one step.
+const COUPLING_MAX_ITERATIONS: usize = 8;
 
 /// Result of a full cycle computation.
 #[derive(Debug, Clone, PartialEq)]
@@ -259,13 +292,65 @@ pub fn run(case: &Case) -> CycleResult {
     }
 
     let mut steps = vec![StepRecord::default(); n_steps];
-    let mut prev_cycle: Option<(Vec<f64>, f64)> = None;
+    type CycleTrace = (Vec<f64>, f64, Vec<f64>, f64);
+    let mut prev_cycle: Option<CycleTrace> = None;
     let mut periodicity_residual = f64::INFINITY;
     let mut cycles = 0;
     let mut periodic = false;
     let mut total_iterations = 0usize;
     let gt_law = GtLaw::new(&gt);
+    // The gas model, when coupled: its state at the previous node, the friction on
+    // the ring of the previous step (the first guess of the coupling), and the
+    // stored gas mass at the start of the current cycle.
+    let gas_model = match &case.gas {
+        GasRule::Coupled {
+            pack,
+            crankcase_pressure_pa,
+        } => Some((GasStep::new(*pack), *crankcase_pressure_pa)),
+        GasRule::Uncoupled { .. } => None,
+    };
+    let cycle_deg = geo.strokes.cycle_deg();
+    let flank_eta = match &case.gas {
+        GasRule::Coupled { pack, .. } => {
+            case.lubricant.at_temperature(pack.gas_temperature_k).eta_t
+        }
+        GasRule::Uncoupled { .. } => 0.0,
+    };
+    // The gas starts where a uniform pack at crankcase pressure is right: at the
+    // bottom dead centre before firing TDC. Marched alone (no friction) through the
+    // last stroke of the cycle, it reaches crank 0 with the groove filled as the
+    // compression fills it, so the first film step sees a consistent back pressure.
+    let mut gas_state = gas_model.as_ref().map(|(g, p_cc)| {
+        let mut st = GasState::uniform(*p_cc);
+        let start = cycle_deg - 180.0;
+        let n_pre = 36;
+        for j in 0..n_pre {
+            let a = start + 180.0 * j as f64 / n_pre as f64;
+            let b = start + 180.0 * (j + 1) as f64 / n_pre as f64;
+            g.advance(
+                &mut st,
+                &StepInput {
+                    cylinder: &case.cylinder_pressure,
+                    geometry: geo,
+                    omega,
+                    crank_deg: (a - cycle_deg, b - cycle_deg),
+                    crankcase_pa: *p_cc,
+                    friction_n_per_m: 0.0,
+                    flank_oil_viscosity_pa_s: flank_eta,
+                    // Only a starting state: coarse sub-steps suffice.
+                    max_substep_deg: set.gas_substep_deg.max(1.0),
+                },
+            );
+        }
+        st
+    });
+    let mut gas_mass_at_cycle_start = 0.0;
+    let mut gas_mass_balance_residual = 0.0;
+    let mut friction_guess = 0.0;
     while cycles < set.max_cycles.max(1) {
+        if let (Some((g, _)), Some(st)) = (&gas_model, &gas_state) {
+            gas_mass_at_cycle_start = st.stored_mass(g.pack());
+        }
         cycles += 1;
         for (k, rec) in steps.iter_mut().enumerate() {
             let crank = grid.crank_deg[k];
@@ -276,7 +361,12 @@ pub fn run(case: &Case) -> CycleResult {
             let oil = case.lubricant.at_temperature(t_k);
             let vp = geo.piston_velocity(crank, omega);
             let u = -vp;
-            let pr = gas_rule::pressures(&case.gas, &case.cylinder_pressure, crank);
+            let p_cyl = case.cylinder_pressure.at(crank);
+            let crank_before = if k == 0 {
+                grid.crank_deg[n_steps - 1] - cycle_deg
+            } else {
+                grid.crank_deg[k - 1]
+            };
             let theta_inlet = match case.oil_supply_m {
                 None => 1.0,
                 Some(h_oil) => {
@@ -307,31 +397,94 @@ pub fn run(case: &Case) -> CycleResult {
                 mass_hist.copy_from_slice(&mass_prev);
                 dt
             };
-            let c = StepConditions {
-                oil: &oil,
-                u,
-                dt: dt_eff,
-                p_lower: pr.below_pa,
-                p_upper: pr.above_pa,
-                p_cav: set.cavitation_pressure_pa,
-                theta_inlet,
-                mass_prev: &mass_hist,
+            predictor.predict(&mut state, dt, set.cavitation_pressure_pa);
+            // Film and gas together: the gas step (from the previous node's state)
+            // gives the pressures around the ring for the film; the film's friction
+            // moves the ring in its groove, which changes the gas flow areas. Repeat
+            // until the friction the gas step used is the one the film gives, or the
+            // gas step cannot depend on it (the ring sat on a flank throughout, held
+            // by more than the change of friction).
+            let gas_start = gas_state;
+            let mut coupling_iterations = 0;
+            let mut coupling_residual;
+            let (out, fr, c, pr, gas_out, gas_end) = loop {
+                coupling_iterations += 1;
+                let (pr, gas_out, gas_end) = match (&gas_model, gas_start) {
+                    (Some((g, p_cc)), Some(start)) => {
+                        let mut st = start;
+                        let o = g.advance(
+                            &mut st,
+                            &StepInput {
+                                cylinder: &case.cylinder_pressure,
+                                geometry: geo,
+                                omega,
+                                crank_deg: (crank_before, crank),
+                                crankcase_pa: *p_cc,
+                                friction_n_per_m: friction_guess,
+                                flank_oil_viscosity_pa_s: flank_eta,
+                                max_substep_deg: set.gas_substep_deg,
+                            },
+                        );
+                        let pr = gas_rule::RingPressures {
+                            above_pa: st.p_pa[0],
+                            back_pa: st.p_pa[1],
+                            below_pa: st.p_pa[2],
+                        };
+                        (pr, Some(o), Some(st))
+                    }
+                    _ => (
+                        gas_rule::pressures(&case.gas, &case.cylinder_pressure, crank)
+                            .expect("an uncoupled rule gives its pressures"),
+                        None,
+                        None,
+                    ),
+                };
+                let c = StepConditions {
+                    oil: &oil,
+                    u,
+                    dt: dt_eff,
+                    p_lower: pr.below_pa,
+                    p_upper: pr.above_pa,
+                    p_cav: set.cavitation_pressure_pa,
+                    theta_inlet,
+                    mass_prev: &mass_hist,
+                };
+                let load = (p_e + pr.back_pa) * b;
+                let out: StepOutcome = solve_step(&mut solver, &c, &mut state, load, &gt, sigma);
+                total_iterations += out.iterations;
+                eta_node.copy_from_slice(solver.node_viscosity(&c, &state));
+                let fr = friction(
+                    solver.grid(),
+                    &state,
+                    &c,
+                    solver.roughness(),
+                    set.cavitation,
+                    &gt_law,
+                    case.surfaces.boundary_shear_coefficient,
+                    Some(&eta_node),
+                );
+                let f_new = fr.viscous + fr.boundary;
+                let change = (f_new - friction_guess).abs();
+                let independent = match gas_out {
+                    None => true,
+                    Some(o) => !o.ring_moved && o.seated_margin_n_per_m > change,
+                };
+                coupling_residual = if independent {
+                    0.0
+                } else {
+                    change / f_new.abs().max(COUPLING_FRICTION_FLOOR_N_PER_M)
+                };
+                let done = independent
+                    || coupling_residual <= COUPLING_TOLERANCE
+                    || coupling_iterations >= COUPLING_MAX_ITERATIONS;
+                friction_guess = f_new;
+                if done {
+                    break (out, fr, c, pr, gas_out, gas_end);
+                }
             };
-            let load = (p_e + pr.back_pa) * b;
-            predictor.predict(&mut state, dt, c.p_cav);
-            let out: StepOutcome = solve_step(&mut solver, &c, &mut state, load, &gt, sigma);
-            total_iterations += out.iterations;
-            eta_node.copy_from_slice(solver.node_viscosity(&c, &state));
-            let fr = friction(
-                solver.grid(),
-                &state,
-                &c,
-                solver.roughness(),
-                set.cavitation,
-                &gt_law,
-                case.surfaces.boundary_shear_coefficient,
-                Some(&eta_node),
-            );
+            if let Some(st) = gas_end {
+                gas_state = Some(st);
+            }
             predictor.record(&state, dt);
             let bal = solver.mass_balance(&c, &state);
             solver.stored_mass(&c, &state, &mut mass_next);
@@ -347,7 +500,7 @@ pub fn run(case: &Case) -> CycleResult {
                 viscous_friction_n: fr.viscous * face_length,
                 boundary_friction_n: fr.boundary * face_length,
                 friction_power_w: (f_total * vp).abs(),
-                cylinder_pressure_pa: case.cylinder_pressure.at(crank),
+                cylinder_pressure_pa: p_cyl,
                 back_pressure_pa: pr.back_pa,
                 below_pressure_pa: pr.below_pa,
                 film_load_n: fr.film_load * face_length,
@@ -361,14 +514,49 @@ pub fn run(case: &Case) -> CycleResult {
                 converged: out.converged,
                 used_fallback: out.used_fallback,
                 load_residual: out.load_residual,
+                above_pressure_pa: pr.above_pa,
+                ring_lift_m: gas_end.map_or(0.0, |g| g.lift.z_m),
+                blowby_kg_s: gas_out.map_or(0.0, |o| o.flows_kg_s[TO_CRANKCASE]),
+                top_ring_leak_kg_s: gas_out.map_or(0.0, |o| {
+                    o.flows_kg_s[TOP_GAP] + o.flows_kg_s[TOP_LOWER_FLANK]
+                }),
+                gas_in_kg: gas_out.map_or(0.0, |o| o.mass_in_kg),
+                gas_out_kg: gas_out.map_or(0.0, |o| o.mass_out_kg),
+                leakage_energy_j: gas_out.map_or(0.0, |o| o.leakage_energy_j),
+                coupling_iterations,
+                coupling_residual,
+                gas_converged: gas_out.is_none_or(|o| o.converged),
             };
+        }
+        // Gas mass balance of this cycle: what left the cylinder = what reached the
+        // crankcase + the change of what the pack holds.
+        if let (Some((g, _)), Some(st)) = (&gas_model, &gas_state) {
+            let m_in: f64 = steps.iter().map(|r| r.gas_in_kg).sum();
+            let m_out: f64 = steps.iter().map(|r| r.gas_out_kg).sum();
+            let stored = st.stored_mass(g.pack()) - gas_mass_at_cycle_start;
+            gas_mass_balance_residual =
+                (m_in - m_out - stored).abs() / m_in.abs().max(m_out.abs()).max(1e-300);
         }
         let films: Vec<f64> = steps.iter().map(|r| r.min_film_m).collect();
         let fmep = summary::friction_work(&steps, &grid);
-        if let Some((prev_films, prev_fmep)) = &prev_cycle {
+        let backs: Vec<f64> = steps.iter().map(|r| r.back_pressure_pa).collect();
+        let blowby: f64 = steps.iter().map(|r| r.gas_out_kg).sum();
+        let p_scale = steps
+            .iter()
+            .map(|r| r.cylinder_pressure_pa)
+            .fold(0.0, f64::max);
+        if let Some((prev_films, prev_fmep, prev_backs, prev_blowby)) = &prev_cycle {
             let mut r: f64 = ((fmep - prev_fmep) / fmep.abs().max(1e-300)).abs();
             for (a, p) in films.iter().zip(prev_films) {
                 r = r.max(((a - p) / a).abs());
+            }
+            // The gas: the back-pressure trace against the peak cylinder pressure,
+            // and the blow-by of the cycle.
+            for (a, p) in backs.iter().zip(prev_backs) {
+                r = r.max((a - p).abs() / p_scale);
+            }
+            if blowby != 0.0 {
+                r = r.max(((blowby - prev_blowby) / blowby).abs());
             }
             periodicity_residual = r;
             if r <= set.periodic_tolerance {
@@ -376,10 +564,10 @@ pub fn run(case: &Case) -> CycleResult {
                 break;
             }
         }
-        prev_cycle = Some((films, fmep));
+        prev_cycle = Some((films, fmep, backs, blowby));
     }
     let summary = summary::summarise(&steps, &grid, case);
-    let diagnostics = summary::diagnose(
+    let mut diagnostics = summary::diagnose(
         &steps,
         cycles,
         periodic,
@@ -387,6 +575,9 @@ pub fn run(case: &Case) -> CycleResult {
         total_iterations,
         &grid,
     );
+    if gas_model.is_some() {
+        diagnostics.gas_mass_balance_residual = Some(gas_mass_balance_residual);
+    }
     CycleResult {
         steps,
         summary,

@@ -6,7 +6,8 @@
 //! (quadratic; linear while only two exist) at their (unequal) times. The film
 //! fraction is not extrapolated (it is bounded and switches at the rupture front),
 //! and an extrapolated pressure is not taken below the cavitation pressure unless
-//! the last solution was already there. Only the start of the Newton iteration
+//! the last solution was already there; the film moves by at most a factor e.
+//! Only the start of the Newton iteration
 //! changes: the converged step is the same to the film tolerance, and a start
 //! closer to it saves Newton iterations (docs/performance.md).
 
@@ -55,12 +56,24 @@ impl Predictor {
         if self.count < 2 {
             return;
         }
+        // A start, not a solution: the extrapolated film may move by at most a
+        // factor e from the last one (a film that jumped by orders of magnitude,
+        // as when a load cannot be carried, must not be extrapolated to overflow).
         let ln_h = w[0] * self.ln_h[0] + w[1] * self.ln_h[1] + w[2] * self.ln_h[2];
-        state.h_m = ln_h.exp();
+        let ln_last = self.ln_h[0];
+        state.h_m = if ln_h.is_finite() {
+            ln_h.clamp(ln_last - 1.0, ln_last + 1.0).exp()
+        } else {
+            ln_last.exp()
+        };
         for (i, p) in state.p.iter_mut().enumerate() {
             let p1 = self.p[0][i];
             let e = w[0] * p1 + w[1] * self.p[1][i] + w[2] * self.p[2][i];
-            *p = e.max(p1.min(p_cav));
+            *p = if e.is_finite() {
+                e.max(p1.min(p_cav))
+            } else {
+                p1
+            };
         }
     }
 
@@ -104,8 +117,8 @@ mod tests {
             prev = t;
         }
         let mut st = FilmState::flooded(2, 0.0, 1.0);
-        pr.predict(&mut st, 0.45, -1e9);
-        let want = f(0.95);
+        pr.predict(&mut st, 0.1, -1e9);
+        let want = f(0.6);
         assert!((st.h_m.ln() - want).abs() < 1e-12);
         assert!((st.p[0] - want).abs() < 1e-12 && (st.p[1] - 2.0 * want).abs() < 1e-12);
     }

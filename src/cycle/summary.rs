@@ -40,6 +40,24 @@ pub struct CycleSummary {
     pub mid_stroke_film_m: f64,
     /// Largest film pressure [Pa].
     pub max_film_pressure_pa: f64,
+    /// The gas-flow results (coupled gas model only).
+    pub gas: Option<GasSummary>,
+}
+
+/// Cycle integrals of the ring-pack gas flow (SI).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct GasSummary {
+    /// Net gas mass into the crankcase per cycle [kg] (the blow-by; over a periodic
+    /// cycle, also the net mass that leaves the cylinder).
+    pub blowby_kg_per_cycle: f64,
+    /// Mean blow-by mass flow [kg/s].
+    pub blowby_kg_s: f64,
+    /// Cycle mean of the throttling power lost at the top ring [W] (seed 000 eq 14).
+    pub gas_leakage_power_w: f64,
+    /// Largest lift of the top ring off its lower flank [m].
+    pub max_ring_lift_m: f64,
+    /// Share of the cycle (by time) the top ring spends off its lower flank [-].
+    pub ring_lifted_share: f64,
 }
 
 /// Convergence and accuracy figures of a cycle run.
@@ -67,6 +85,15 @@ pub struct Diagnostics {
     pub max_load_residual: f64,
     /// Newton iterations over all cycles.
     pub newton_iterations: usize,
+    /// Gas mass balance of the last cycle: |in - out - change stored| over the
+    /// larger flow (coupled gas model only).
+    pub gas_mass_balance_residual: Option<f64>,
+    /// Steps of the last cycle whose gas step did not converge.
+    pub gas_failed_steps: usize,
+    /// Most film-gas coupling iterations of a step (last cycle).
+    pub max_coupling_iterations: usize,
+    /// Largest relative friction change of a step's last coupling iteration.
+    pub max_coupling_residual: f64,
     /// Mean Newton iterations per step over all cycles.
     pub mean_newton_iterations_per_step: f64,
 }
@@ -92,6 +119,23 @@ pub fn summarise(steps: &[StepRecord], grid: &CrankGrid, case: &Case) -> CycleSu
         min_film_m: f64::INFINITY,
         ..Default::default()
     };
+    if let crate::model::GasRule::Coupled { .. } = case.gas {
+        let blowby: f64 = steps.iter().map(|r| r.gas_out_kg).sum();
+        let energy: f64 = steps.iter().map(|r| r.leakage_energy_j).sum();
+        let lifted: f64 = steps
+            .iter()
+            .zip(&grid.weight_s)
+            .filter(|(r, _)| r.ring_lift_m > 0.0)
+            .map(|(_, w)| w)
+            .sum();
+        s.gas = Some(GasSummary {
+            blowby_kg_per_cycle: blowby,
+            blowby_kg_s: blowby / period,
+            gas_leakage_power_w: energy / period,
+            max_ring_lift_m: steps.iter().map(|r| r.ring_lift_m).fold(0.0, f64::max),
+            ring_lifted_share: lifted / period,
+        });
+    }
     let mut wb = 0.0;
     let mut wv = 0.0;
     for (r, w) in steps.iter().zip(&grid.weight_s) {
@@ -134,7 +178,10 @@ pub fn diagnose(
     newton_iterations: usize,
     grid: &CrankGrid,
 ) -> Diagnostics {
-    let failed = steps.iter().filter(|r| !r.converged).count();
+    let failed = steps
+        .iter()
+        .filter(|r| !r.converged || !r.gas_converged)
+        .count();
     Diagnostics {
         converged: periodic && failed == 0,
         cycles,
@@ -152,5 +199,16 @@ pub fn diagnose(
         newton_iterations,
         mean_newton_iterations_per_step: newton_iterations as f64
             / (cycles * steps.len()).max(1) as f64,
+        gas_mass_balance_residual: None,
+        gas_failed_steps: steps.iter().filter(|r| !r.gas_converged).count(),
+        max_coupling_iterations: steps
+            .iter()
+            .map(|r| r.coupling_iterations)
+            .max()
+            .unwrap_or(0),
+        max_coupling_residual: steps
+            .iter()
+            .map(|r| r.coupling_residual)
+            .fold(0.0, f64::max),
     }
 }

@@ -108,6 +108,19 @@ impl LinerTemperature {
         }
     }
 
+    /// Mean liner temperature over the ring's travel \[K\]: the average of
+    /// [`LinerTemperature::at`] over `0 ..= stroke_m` (trapezoid rule on 400
+    /// intervals; exact for `Uniform` and `Linear`).
+    pub fn mean_k(&self, stroke_m: f64) -> f64 {
+        let n = 400;
+        let mut acc = 0.0;
+        for i in 0..=n {
+            let w = if i == 0 || i == n { 0.5 } else { 1.0 };
+            acc += w * self.at(stroke_m * i as f64 / n as f64, stroke_m);
+        }
+        acc / n as f64
+    }
+
     /// Liner temperature \[K\] at the ring's distance below its TDC position
     /// `distance_from_tdc_m` \[m\] (nominally `0 ..= stroke_m`).
     ///

@@ -1,0 +1,16 @@
+//! Ring-pack gas flow (DESIGN items 11 and 12): the pressures above, behind and
+//! below the top ring, the blow-by and the top ring's lift in its groove.
+//!
+//! * [`orifice`]: compressible isentropic orifice flow, choked and subsonic.
+//! * [`pack`]: the control volumes and orifices of a ring pack.
+//! * [`ring_lift`]: the top ring's axial motion between its groove flanks.
+//! * [`network`]: the implicit time step of the pressures and the lift together.
+
+pub mod network;
+pub mod orifice;
+pub mod pack;
+pub mod ring_lift;
+
+pub use network::{GasState, GasStep, StepInput};
+pub use orifice::Gas;
+pub use pack::{RingPack, TopRingGroove};

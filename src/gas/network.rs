@@ -1,0 +1,610 @@
+//! The implicit time step of the ring-pack gas: the five volume pressures and the
+//! top ring's lift together (DESIGN item 12; seed 002 eq 1 and 3, isothermal as
+//! seed 001 assumption 5).
+//!
+//! Mass balance of volume k, isothermal ideal gas at the piston temperature T:
+//!
+//!   (V_k / (R T)) dp_k/dt = sum_in m_dot - sum_out m_dot        (seed 002 eq 1, 3)
+//!
+//! with the orifice flows of [`super::orifice`] between the volumes and the two
+//! boundaries (the cylinder pressure, the crankcase pressure). The volumes are small
+//! and the orifices large at times (the top-land annulus), so the system is stiff:
+//! backward Euler, solved by Newton's method on the five pressures with the
+//! analytic Jacobian (a dense 5x5 LU, nalgebra). The orifice areas depend on the
+//! ring's lift and the lift on the pressures (the gas force): each sub-step iterates
+//! the two to a fixed point, the lift with [`super::ring_lift::step`].
+//!
+//! Conservation: summed over the volumes, backward Euler gives
+//! sum_k (m_k^(n+1) - m_k^n) = dt (m_dot_in - m_dot_out)^(n+1) exactly, the internal
+//! flows cancelling; the integrated in- and outflow of [`StepOutput`] are that sum,
+//! so the discrete gas mass balance holds to the Newton tolerance.
+//!
+//! A crank step of the film is cut into sub-steps of at most
+//! [`MAX_SUBSTEP_DEG`], so that the gas and the ring lift are resolved whatever the
+//! film's step; the film's friction on the ring is held over the crank step.
+
+use super::orifice::{leakage_power, mass_flow};
+use super::pack::{
+    Node, RingPack, FROM_CYLINDER, LINKS, ORIFICES, TOP_GAP, TOP_LOWER_FLANK, TOP_UPPER_FLANK,
+    TO_CRANKCASE, VOLUMES,
+};
+use super::ring_lift::{self, gas_force, Lift, Seat, GRAVITY};
+use crate::engine::{Geometry, PressureTrace};
+use nalgebra::{SMatrix, SVector};
+
+/// Default largest sub-step of the gas model [deg of crank].
+pub const MAX_SUBSTEP_DEG: f64 = 0.25;
+/// Newton tolerance of the pressure solve: largest residual relative to the
+/// volume's storage and flow scale [-].
+const PRESSURE_TOLERANCE: f64 = 1e-10;
+/// Newton iteration limit of the pressure solve.
+const PRESSURE_MAX_ITERATIONS: usize = 60;
+/// Tolerance of the lift-pressure fixed point, relative to the side clearance.
+const LIFT_TOLERANCE: f64 = 1e-10;
+/// Iteration limit of the lift-pressure fixed point (substitution, then bisection
+/// to LIFT_TOLERANCE).
+const LIFT_MAX_ITERATIONS: usize = 60;
+/// How many times a failing sub-step may be halved (into at most 64 pieces).
+const MAX_SPLITS: u32 = 6;
+
+/// State of the gas model: the volume pressures and the top ring's lift.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GasState {
+    /// Pressures of the volumes [Pa]: top land, top groove, second land, second
+    /// groove, third land.
+    pub p_pa: [f64; VOLUMES],
+    /// The top ring's lift.
+    pub lift: Lift,
+    /// Rate of change of the pressures over the last sub-step [Pa/s]: only the
+    /// start of the next sub-step's Newton iteration (p + dt dp/dt).
+    pub dp_dt_pa_s: [f64; VOLUMES],
+}
+
+impl GasState {
+    /// Every volume at pressure `p` [Pa], the ring on its lower flank.
+    pub fn uniform(p: f64) -> Self {
+        Self {
+            p_pa: [p; VOLUMES],
+            lift: Lift::default(),
+            dp_dt_pa_s: [0.0; VOLUMES],
+        }
+    }
+
+    /// Gas mass stored in the pack [kg].
+    pub fn stored_mass(&self, pack: &RingPack) -> f64 {
+        (0..VOLUMES).map(|k| pack.mass(k, self.p_pa[k])).sum()
+    }
+}
+
+/// What the gas step needs from the rest of the cycle.
+#[derive(Debug, Clone, Copy)]
+pub struct StepInput<'a> {
+    /// Cylinder pressure over the cycle.
+    pub cylinder: &'a PressureTrace,
+    /// Engine geometry (piston acceleration).
+    pub geometry: &'a Geometry,
+    /// Crank angular speed [rad/s].
+    pub omega: f64,
+    /// Crank angle at the start and the end of the step [deg].
+    pub crank_deg: (f64, f64),
+    /// Crankcase pressure [Pa].
+    pub crankcase_pa: f64,
+    /// Liner friction on the top ring per unit circumference, + toward the head
+    /// [N/m].
+    pub friction_n_per_m: f64,
+    /// Viscosity of the oil in the groove flanks [Pa s].
+    pub flank_oil_viscosity_pa_s: f64,
+    /// Largest sub-step [deg of crank] (default [`MAX_SUBSTEP_DEG`]).
+    pub max_substep_deg: f64,
+}
+
+/// What one crank step of the gas model produced.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepOutput {
+    /// Orifice flows at the end of the step, from the first to the second node of
+    /// [`LINKS`] [kg/s].
+    pub flows_kg_s: [f64; ORIFICES],
+    /// Mass that entered from the cylinder over the step [kg] (net).
+    pub mass_in_kg: f64,
+    /// Mass that left into the crankcase over the step [kg] (net).
+    pub mass_out_kg: f64,
+    /// Throttling energy lost in the top ring's orifices over the step [J]
+    /// (seed 000 eq 14, integrated).
+    pub leakage_energy_j: f64,
+    /// The ring left a flank or moved during the step.
+    pub ring_moved: bool,
+    /// Smallest force holding the seated ring on its flank during the step [N/m]
+    /// (infinite if it was never seated).
+    pub seated_margin_n_per_m: f64,
+    /// Newton iterations of the pressure solves, all sub-steps.
+    pub newton_iterations: usize,
+    /// Largest scaled residual of the pressure solves.
+    pub max_residual: f64,
+    /// Every sub-step converged (pressures and lift).
+    pub converged: bool,
+}
+
+/// The gas model of one ring pack, stepped through the cycle.
+#[derive(Debug, Clone)]
+pub struct GasStep {
+    pack: RingPack,
+}
+
+/// Result of one implicit pressure solve.
+struct Solved {
+    p: [f64; VOLUMES],
+    flows: [f64; ORIFICES],
+    iterations: usize,
+    residual: f64,
+    converged: bool,
+}
+
+impl GasStep {
+    /// The model of `pack` (validated by the caller).
+    pub fn new(pack: RingPack) -> Self {
+        Self { pack }
+    }
+
+    /// The pack.
+    pub fn pack(&self) -> &RingPack {
+        &self.pack
+    }
+
+    /// Advance `state` over one crank step.
+    pub fn advance(&self, state: &mut GasState, input: &StepInput) -> StepOutput {
+        let (c0, c1) = input.crank_deg;
+        let span = c1 - c0;
+        let n_sub = ((span.abs() / input.max_substep_deg).ceil() as usize).max(1);
+        let dt = (span / n_sub as f64).to_radians() / input.omega;
+        let mut out = StepOutput {
+            flows_kg_s: [0.0; ORIFICES],
+            mass_in_kg: 0.0,
+            mass_out_kg: 0.0,
+            leakage_energy_j: 0.0,
+            ring_moved: false,
+            seated_margin_n_per_m: f64::INFINITY,
+            newton_iterations: 0,
+            max_residual: 0.0,
+            converged: true,
+        };
+        for j in 0..n_sub {
+            let from = c0 + span * j as f64 / n_sub as f64;
+            let to = c0 + span * (j + 1) as f64 / n_sub as f64;
+            self.substep(state, (from, to), dt, input, &mut out, 0);
+        }
+        out
+    }
+
+    /// One implicit sub-step from crank angle `cranks.0` to `cranks.1` (time `dt`),
+    /// accumulated into `out`. A sub-step whose solve fails is cut in two (down to
+    /// 1/2^[`MAX_SPLITS`] of it) before it is reported as not converged: a small
+    /// step is the robust remedy for a fast transient (the implicit system is then
+    /// dominated by its storage term).
+    fn substep(
+        &self,
+        state: &mut GasState,
+        cranks: (f64, f64),
+        dt: f64,
+        input: &StepInput,
+        out: &mut StepOutput,
+        depth: u32,
+    ) {
+        let pack = &self.pack;
+        let m_ring = pack.top.mass_per_length_kg_m;
+        let crank = cranks.1;
+        let p_cyl = input.cylinder.at(crank);
+        let a_p = input.geometry.piston_acceleration(crank, input.omega);
+        let f_other = input.friction_n_per_m - m_ring * a_p - m_ring * GRAVITY;
+        let old = *state;
+        let mut z_guess = old.lift.z_m;
+        let mut solved = None;
+        let mut lift = old.lift;
+        let mut seat = Seat::Lower;
+        let mut margin = f64::INFINITY;
+        let mut fixed_point_ok = false;
+        let mut iterations = 0;
+        // The lift and the pressures to a common fixed point: substitution first;
+        // once the iterates have bracketed it (the lift computed from a guess above
+        // and below the guess), bisection. The map can be discontinuous where the
+        // ring is about to leave a flank (sitting, it feels the contact; lifted by a
+        // hair, it feels the opened flank's pressure), and bisection then closes on
+        // the lift where it switches: the ring hovers at the edge.
+        let tol = LIFT_TOLERANCE * pack.top.side_clearance_m;
+        let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+        for it in 0..LIFT_MAX_ITERATIONS {
+            let guess: [f64; VOLUMES] = std::array::from_fn(|k| {
+                let g = old.p_pa[k] + dt * old.dp_dt_pa_s[k];
+                if g > 0.0 {
+                    g
+                } else {
+                    old.p_pa[k]
+                }
+            });
+            let s = self.solve_pressures(&old.p_pa, &guess, z_guess, p_cyl, input.crankcase_pa, dt);
+            let f_ext = gas_force(pack, s.p[0], s.p[2]) + f_other;
+            let (l, st, mg) =
+                ring_lift::step(pack, old.lift, f_ext, input.flank_oil_viscosity_pa_s, dt);
+            iterations += s.iterations;
+            let ok = s.converged;
+            let gap = l.z_m - z_guess;
+            lift = l;
+            seat = st;
+            margin = mg;
+            solved = Some(s);
+            if !ok {
+                break;
+            }
+            if gap.abs() <= tol {
+                fixed_point_ok = true;
+                break;
+            }
+            if gap > 0.0 {
+                lo = lo.max(z_guess);
+            } else {
+                hi = hi.min(z_guess);
+            }
+            if hi - lo <= tol {
+                fixed_point_ok = true;
+                break;
+            }
+            z_guess = if it >= 4 && lo.is_finite() && hi.is_finite() {
+                0.5 * (lo + hi)
+            } else {
+                l.z_m
+            };
+        }
+        let s = solved.expect("at least one iteration");
+        out.newton_iterations += iterations;
+        // Only a failed pressure solve is helped by a shorter step.
+        if !s.converged && depth < MAX_SPLITS {
+            let mid = 0.5 * (cranks.0 + cranks.1);
+            self.substep(state, (cranks.0, mid), 0.5 * dt, input, out, depth + 1);
+            self.substep(state, (mid, cranks.1), 0.5 * dt, input, out, depth + 1);
+            return;
+        }
+        out.converged &= s.converged && fixed_point_ok;
+        out.max_residual = out.max_residual.max(s.residual);
+        if seat == Seat::Moving || lift.z_m != old.lift.z_m {
+            out.ring_moved = true;
+        }
+        out.seated_margin_n_per_m = out.seated_margin_n_per_m.min(margin);
+        state.dp_dt_pa_s = std::array::from_fn(|k| (s.p[k] - old.p_pa[k]) / dt);
+        state.p_pa = s.p;
+        state.lift = lift;
+        out.flows_kg_s = s.flows;
+        out.mass_in_kg += dt * s.flows[FROM_CYLINDER];
+        out.mass_out_kg += dt * s.flows[TO_CRANKCASE];
+        let t = pack.gas_temperature_k;
+        for k in [TOP_GAP, TOP_UPPER_FLANK, TOP_LOWER_FLANK] {
+            let (a, b) = LINKS[k];
+            let pa = node_pressure(a, &s.p, p_cyl, input.crankcase_pa);
+            let pb = node_pressure(b, &s.p, p_cyl, input.crankcase_pa);
+            let m = s.flows[k];
+            let (pu, pd) = if m >= 0.0 { (pa, pb) } else { (pb, pa) };
+            out.leakage_energy_j += dt * leakage_power(&pack.gas, m.abs(), t, pu, pd);
+        }
+    }
+
+    /// Backward-Euler step of the pressures from `p_old` over `dt` at lift `z`,
+    /// with the boundary pressures at the end of the step, Newton started at
+    /// `start`. Newton's method with a
+    /// backtracking line search on the scaled residual (an orifice law is nearly
+    /// a square root of the pressure difference: a full Newton step from far away
+    /// overshoots), pressures kept positive.
+    fn solve_pressures(
+        &self,
+        p_old: &[f64; VOLUMES],
+        start: &[f64; VOLUMES],
+        z: f64,
+        p_cyl: f64,
+        p_cc: f64,
+        dt: f64,
+    ) -> Solved {
+        let orifices = self.pack.orifices(z);
+        let bnd = Boundaries {
+            orifices: &orifices,
+            p_old,
+            p_cyl,
+            p_cc,
+            dt,
+        };
+        let mut p = *start;
+        let mut ev = self.residual(&bnd, &p);
+        let mut iterations = 0;
+        let mut converged = false;
+        for it in 0..=PRESSURE_MAX_ITERATIONS {
+            iterations = it;
+            if ev.max_scaled <= ev.tolerance {
+                converged = true;
+                break;
+            }
+            if it == PRESSURE_MAX_ITERATIONS {
+                break;
+            }
+            let Some(dp) = ev.jac.lu().solve(&(-ev.r)) else {
+                break;
+            };
+            let mut alpha = 1.0;
+            let mut accepted = None;
+            for _ in 0..40 {
+                let trial: [f64; VOLUMES] = std::array::from_fn(|k| p[k] + alpha * dp[k]);
+                if trial.iter().all(|v| *v > 0.0) {
+                    let e = self.residual(&bnd, &trial);
+                    // Merit measured on the current iterate's scales.
+                    let m: f64 = (0..VOLUMES)
+                        .map(|k| (e.r[k] / ev.scale[k].max(f64::MIN_POSITIVE)).powi(2))
+                        .sum();
+                    if m <= (1.0 - 1e-4 * alpha) * ev.merit || e.max_scaled <= e.tolerance {
+                        accepted = Some((trial, e));
+                        break;
+                    }
+                }
+                alpha *= 0.5;
+            }
+            let Some((trial, e)) = accepted else {
+                break;
+            };
+            p = trial;
+            ev = e;
+        }
+        Solved {
+            p,
+            flows: ev.flows,
+            iterations,
+            residual: ev.max_scaled,
+            converged,
+        }
+    }
+
+    /// Residual R_k = cap_k (p_k - p_old_k)/dt - (in - out)_k of the implicit step,
+    /// its Jacobian and scales, at pressures `p`.
+    fn residual(&self, b: &Boundaries, p: &[f64; VOLUMES]) -> Evaluation {
+        let pack = &self.pack;
+        let t = pack.gas_temperature_k;
+        let mut r = SVector::<f64, VOLUMES>::zeros();
+        let mut jac = SMatrix::<f64, VOLUMES, VOLUMES>::zeros();
+        let mut scale = [0.0; VOLUMES];
+        let mut floor = [0.0; VOLUMES];
+        let mut flows = [0.0; ORIFICES];
+        for k in 0..VOLUMES {
+            let cap = pack.volumes_m3[k] / (pack.gas.gas_constant() * t);
+            r[k] = cap * (p[k] - b.p_old[k]) / b.dt;
+            jac[(k, k)] = cap / b.dt;
+            scale[k] = cap * p[k].abs().max(b.p_old[k].abs()) / b.dt;
+        }
+        for (i, (na, nb)) in LINKS.iter().enumerate() {
+            let pa = node_pressure(*na, p, b.p_cyl, b.p_cc);
+            let pb = node_pressure(*nb, p, b.p_cyl, b.p_cc);
+            let f = mass_flow(b.orifices[i], &pack.gas, t, pa, pb);
+            flows[i] = f.m_dot;
+            // What one rounding of each end pressure does to this flow.
+            let ulp_flow = f64::EPSILON * (f.d_pa.abs() * pa + f.d_pb.abs() * pb);
+            // The flow leaves a and enters b.
+            if let Node::Volume(ka) = *na {
+                r[ka] += f.m_dot;
+                scale[ka] += f.m_dot.abs();
+                floor[ka] += ulp_flow;
+                jac[(ka, ka)] += f.d_pa;
+                if let Node::Volume(kb) = *nb {
+                    jac[(ka, kb)] += f.d_pb;
+                }
+            }
+            if let Node::Volume(kb) = *nb {
+                r[kb] -= f.m_dot;
+                scale[kb] += f.m_dot.abs();
+                floor[kb] += ulp_flow;
+                jac[(kb, kb)] -= f.d_pb;
+                if let Node::Volume(ka) = *na {
+                    jac[(kb, ka)] -= f.d_pa;
+                }
+            }
+        }
+        let mut merit = 0.0;
+        let mut max_scaled: f64 = 0.0;
+        let mut max_floor: f64 = 0.0;
+        for k in 0..VOLUMES {
+            let sc = scale[k].max(f64::MIN_POSITIVE);
+            let x = r[k] / sc;
+            merit += x * x;
+            max_scaled = max_scaled.max(x.abs());
+            max_floor = max_floor.max(floor[k] / sc);
+        }
+        Evaluation {
+            r,
+            jac,
+            scale,
+            flows,
+            merit,
+            max_scaled,
+            tolerance: PRESSURE_TOLERANCE.max(16.0 * max_floor),
+        }
+    }
+}
+
+/// The fixed data of one implicit pressure solve.
+struct Boundaries<'a> {
+    orifices: &'a [super::orifice::Orifice; ORIFICES],
+    p_old: &'a [f64; VOLUMES],
+    p_cyl: f64,
+    p_cc: f64,
+    dt: f64,
+}
+
+/// Residual, Jacobian and scales at one set of pressures.
+struct Evaluation {
+    r: SVector<f64, VOLUMES>,
+    jac: SMatrix<f64, VOLUMES, VOLUMES>,
+    scale: [f64; VOLUMES],
+    flows: [f64; ORIFICES],
+    merit: f64,
+    max_scaled: f64,
+    /// The tolerance this evaluation can be held to: [`PRESSURE_TOLERANCE`], or 16
+    /// times the round-off floor of the flow sums when that is larger (a pressure
+    /// difference of 50 Pa between two volumes at 30 bar is known to ~1e-11 of
+    /// itself).
+    tolerance: f64,
+}
+
+/// Pressure at a node [Pa].
+fn node_pressure(n: Node, p: &[f64; VOLUMES], p_cyl: f64, p_cc: f64) -> f64 {
+    match n {
+        Node::Cylinder => p_cyl,
+        Node::Volume(k) => p[k],
+        Node::Crankcase => p_cc,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::orifice::mass_flow;
+    use super::super::pack::tests::test_pack;
+    use super::*;
+    use crate::engine::Strokes;
+
+    fn geometry() -> Geometry {
+        Geometry::new(0.08904, 0.03975, 0.1381, 10.5, Strokes::Four).unwrap()
+    }
+
+    fn constant_trace(p: f64) -> PressureTrace {
+        PressureTrace::new(vec![0.0, 240.0, 480.0], vec![p, p, p], 720.0).unwrap()
+    }
+
+    /// March with constant boundary pressures until steady; friction chosen to hold
+    /// the ring on its lower flank.
+    fn steady(pack: RingPack, p_cyl: f64, p_cc: f64) -> (GasState, StepOutput) {
+        let g = geometry();
+        let trace = constant_trace(p_cyl);
+        let model = GasStep::new(pack);
+        let mut st = GasState::uniform(p_cc);
+        let mut out = None;
+        for k in 0..2000 {
+            let c0 = k as f64;
+            let input = StepInput {
+                cylinder: &trace,
+                geometry: &g,
+                omega: 1e-3, // slow crank: long steps, a steady state
+                crank_deg: (c0, c0 + 1.0),
+                crankcase_pa: p_cc,
+                friction_n_per_m: -1e6,
+                flank_oil_viscosity_pa_s: 0.01,
+                max_substep_deg: MAX_SUBSTEP_DEG,
+            };
+            out = Some(model.advance(&mut st, &input));
+        }
+        (st, out.unwrap())
+    }
+
+    #[test]
+    fn steady_chain_matches_the_orifice_equations() {
+        // At steady state every series path carries one flow: cylinder -> V1, and
+        // V5 -> crankcase, equal; and each orifice's flow is the closed form at the
+        // converged pressures.
+        let pack = test_pack();
+        let (st, out) = steady(pack, 30e5, 1e5);
+        let f = out.flows_kg_s;
+        assert!(out.converged);
+        assert!(
+            (f[FROM_CYLINDER] / f[TO_CRANKCASE] - 1.0).abs() < 1e-9,
+            "{f:?}"
+        );
+        // Node balances.
+        assert!(((f[0] - f[1] - f[2]) / f[0]).abs() < 1e-9);
+        assert!(((f[2] - f[3]) / f[0]).abs() < 1e-9);
+        assert!(((f[1] + f[3] - f[4] - f[5]) / f[0]).abs() < 1e-9);
+        // Pressures fall along the chain.
+        assert!(st.p_pa[0] < 30e5 && st.p_pa[0] > st.p_pa[2] && st.p_pa[2] > st.p_pa[4]);
+        assert!(st.p_pa[4] > 1e5);
+        // The choked flows are the closed form at the upstream pressure.
+        let t = pack.gas_temperature_k;
+        let o = pack.orifices(0.0);
+        let direct = mass_flow(o[TOP_GAP], &pack.gas, t, st.p_pa[0], st.p_pa[2]).m_dot;
+        assert!((direct / f[TOP_GAP] - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn two_orifices_in_series_against_the_scalar_solution() {
+        // A pack whose only path is cylinder -> V1 -> (top gap) -> V3 -> ... with the
+        // other orifices made negligible is not a clean closed form; instead solve
+        // one volume between two orifices directly: m(p0, p) = m(p, p2), by
+        // bisection on p, and compare with the network's V1 at steady state when the
+        // downstream chain is wide open.
+        let mut pack = test_pack();
+        pack.land_clearance_m = [0.01e-3, 5e-3, 5e-3]; // narrow top land, wide rest
+        pack.top.hot_gap_m = 0.2e-3;
+        pack.second_gap_m = 20e-3;
+        pack.oil_gap_m = 20e-3;
+        pack.top.side_clearance_m = 40e-6;
+        let (st, out) = steady(pack, 20e5, 1e5);
+        assert!(out.converged);
+        // The flow from the cylinder equals the flow out of V1 (gap + upper flank).
+        let f = out.flows_kg_s;
+        assert!(((f[0] - f[1] - f[2]) / f[0]).abs() < 1e-9);
+        // Scalar check: with V1's outflow orifices at the network's downstream
+        // pressures, the V1 pressure solving m_in(p) = m_out(p) by bisection equals
+        // the network's.
+        let t = pack.gas_temperature_k;
+        let o = pack.orifices(0.0);
+        let g = &pack.gas;
+        let net = |p: f64| {
+            mass_flow(o[0], g, t, 20e5, p).m_dot
+                - mass_flow(o[1], g, t, p, st.p_pa[2]).m_dot
+                - mass_flow(o[2], g, t, p, st.p_pa[1]).m_dot
+        };
+        let (mut lo, mut hi) = (st.p_pa[2], 20e5);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if net(mid) > 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        assert!(
+            (st.p_pa[0] / lo - 1.0).abs() < 1e-9,
+            "{} vs {lo}",
+            st.p_pa[0]
+        );
+    }
+
+    #[test]
+    fn gas_mass_is_conserved_step_by_step() {
+        let pack = test_pack();
+        let g = geometry();
+        // A real pressure swing: 1 bar to 60 bar and back.
+        let trace = PressureTrace::new(
+            vec![0.0, 20.0, 100.0, 300.0, 600.0, 700.0],
+            vec![60.0e5, 40.0e5, 8.0e5, 1.0e5, 1.0e5, 20.0e5],
+            720.0,
+        )
+        .unwrap();
+        let model = GasStep::new(pack);
+        let mut st = GasState::uniform(1e5);
+        let m0 = st.stored_mass(&pack);
+        let (mut min, mut mout) = (0.0, 0.0);
+        let mut moved = false;
+        for k in 0..720 {
+            let input = StepInput {
+                cylinder: &trace,
+                geometry: &g,
+                omega: 314.159,
+                crank_deg: (k as f64, k as f64 + 1.0),
+                crankcase_pa: 1e5,
+                friction_n_per_m: 0.0,
+                flank_oil_viscosity_pa_s: 0.005,
+                max_substep_deg: MAX_SUBSTEP_DEG,
+            };
+            let o = model.advance(&mut st, &input);
+            assert!(o.converged, "step {k}");
+            min += o.mass_in_kg;
+            mout += o.mass_out_kg;
+            moved |= o.ring_moved;
+        }
+        let m1 = st.stored_mass(&pack);
+        let rel = (min - mout - (m1 - m0)).abs() / min.abs().max(mout.abs());
+        // The Newton tolerance (1e-10 per volume and sub-step) bounds it.
+        assert!(rel < 1e-7, "{rel}");
+        assert!(min > 0.0 && mout > 0.0);
+        // With these pressures and the inertia at 3000 rpm the ring leaves its flank.
+        assert!(moved);
+    }
+}

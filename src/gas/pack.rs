@@ -1,0 +1,234 @@
+//! The ring pack as the gas sees it: five control volumes joined by eight orifices
+//! (DESIGN item 12; seed 002 Fig. 2 with one ring fewer; seed 001 assumption 4).
+//!
+//! ```text
+//!  cylinder ──[0 top-land annulus]── V1 top land
+//!  V1 ──[1 top ring end gap]──────────────────────────── V3 second land
+//!  V1 ──[2 top ring upper flank]── V2 top groove ──[3 lower flank]── V3
+//!  V3 ──[4 second ring end gap]───────────────────────── V5 third land
+//!  V3 ──[5 second ring upper flank]── V4 second groove ──[6 lower flank]── V5
+//!  V5 ──[7 oil ring (end gap)]── crankcase
+//! ```
+//!
+//! * Volumes [m^3]: a land is the annulus between piston and liner,
+//!   V = pi D delta h (clearance delta, height h); a groove is the space behind the
+//!   ring, pi (D - 2a - d) d (b + s), plus the side clearance around it,
+//!   pi (D - a) a s (ring radial width a, back depth d, axial height b, side
+//!   clearance s). Volumes are constant: the ring's axial motion moves gas between
+//!   the two flank clearances of one groove but hardly changes the groove's total.
+//! * End gap: area g_hot delta (hot gap times the radial clearance of the land
+//!   above the ring: the gap's axial channel outside the piston).
+//! * Flank clearances: area pi (D - a) s_f, s_f the clearance on that side of the
+//!   ring (the top ring's from its lift; the second ring sits on its lower flank).
+//!   A flank in contact keeps a leakage gap of [`RingPack::seated_gap_m`] (surface
+//!   roughness) so that no area is ever zero.
+//! * Top-land annulus: area pi D delta_1 (large: the top land's pressure follows
+//!   the cylinder's closely, seed 001 assumption 6).
+//! * The oil ring (or, for the marine preset, the rings below the second one) is a
+//!   single orifice: its end gap times the third land's clearance; its flank paths
+//!   are not modelled.
+//! * All volumes' gas is at one temperature, the piston's (isothermal, seed 001
+//!   assumption 5): the gas that enters a crevice is cooled to the wall at once
+//!   (Namazian & Heywood 1982).
+
+use super::orifice::{Gas, Orifice};
+use std::f64::consts::PI;
+
+/// Number of control volumes.
+pub const VOLUMES: usize = 5;
+/// Number of orifices.
+pub const ORIFICES: usize = 8;
+
+/// A node of the network: the cylinder, a control volume (0..5) or the crankcase.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Node {
+    /// The cylinder (a boundary: its pressure is given).
+    Cylinder,
+    /// Control volume k: 0 top land, 1 top groove, 2 second land, 3 second groove,
+    /// 4 third land.
+    Volume(usize),
+    /// The crankcase (a boundary).
+    Crankcase,
+}
+
+/// The orifices' end nodes, in the order of the module doc.
+pub const LINKS: [(Node, Node); ORIFICES] = [
+    (Node::Cylinder, Node::Volume(0)),
+    (Node::Volume(0), Node::Volume(2)),
+    (Node::Volume(0), Node::Volume(1)),
+    (Node::Volume(1), Node::Volume(2)),
+    (Node::Volume(2), Node::Volume(4)),
+    (Node::Volume(2), Node::Volume(3)),
+    (Node::Volume(3), Node::Volume(4)),
+    (Node::Volume(4), Node::Crankcase),
+];
+
+/// Index of the top ring's end-gap orifice.
+pub const TOP_GAP: usize = 1;
+/// Index of the top ring's upper-flank orifice.
+pub const TOP_UPPER_FLANK: usize = 2;
+/// Index of the top ring's lower-flank orifice.
+pub const TOP_LOWER_FLANK: usize = 3;
+/// Index of the orifice into the crankcase.
+pub const TO_CRANKCASE: usize = 7;
+/// Index of the orifice from the cylinder.
+pub const FROM_CYLINDER: usize = 0;
+
+/// The top ring in its groove, as its axial motion needs it (SI).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TopRingGroove {
+    /// Total axial side clearance s = groove height - ring height [m].
+    pub side_clearance_m: f64,
+    /// Ring radial width a [m].
+    pub radial_width_m: f64,
+    /// Ring axial height b [m].
+    pub axial_height_m: f64,
+    /// Ring mass per unit circumference rho a b [kg/m].
+    pub mass_per_length_kg_m: f64,
+    /// Hot end gap [m].
+    pub hot_gap_m: f64,
+    /// Radial width of the flank clearance wetted by oil, for the squeeze damping
+    /// [m].
+    pub wetted_flank_width_m: f64,
+}
+
+/// Geometry and gas of one ring pack (SI).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RingPack {
+    /// Bore D [m].
+    pub bore_m: f64,
+    /// Control volumes [m^3], in the order of [`Node::Volume`].
+    pub volumes_m3: [f64; VOLUMES],
+    /// Radial clearance of the top, second and third lands [m].
+    pub land_clearance_m: [f64; 3],
+    /// The top ring.
+    pub top: TopRingGroove,
+    /// Second ring: hot end gap [m].
+    pub second_gap_m: f64,
+    /// Second ring: side clearance [m] (the ring sits on its lower flank).
+    pub second_side_clearance_m: f64,
+    /// Second ring: radial width [m].
+    pub second_radial_width_m: f64,
+    /// Oil ring (or lumped lower rings): hot end gap [m].
+    pub oil_gap_m: f64,
+    /// Discharge coefficient of every orifice [-].
+    pub discharge: f64,
+    /// Leakage gap of a flank in contact [m].
+    pub seated_gap_m: f64,
+    /// The gas.
+    pub gas: Gas,
+    /// Gas temperature in every volume (the piston's) [K].
+    pub gas_temperature_k: f64,
+}
+
+impl RingPack {
+    /// Upper and lower flank clearances of the top ring at lift `z` (0 = on the
+    /// lower flank, s = on the upper flank), each at least the seated gap [m].
+    pub fn top_flank_gaps(&self, lift_m: f64) -> (f64, f64) {
+        let s = self.top.side_clearance_m;
+        let z = lift_m.clamp(0.0, s);
+        ((s - z).max(self.seated_gap_m), z.max(self.seated_gap_m))
+    }
+
+    /// The orifices at top-ring lift `lift_m`.
+    pub fn orifices(&self, lift_m: f64) -> [Orifice; ORIFICES] {
+        let d = self.bore_m;
+        let [c1, c2, c3] = self.land_clearance_m;
+        let (up, low) = self.top_flank_gaps(lift_m);
+        let flank_top = PI * (d - self.top.radial_width_m);
+        let flank_second = PI * (d - self.second_radial_width_m);
+        let areas = [
+            PI * d * c1,
+            self.top.hot_gap_m * c1,
+            flank_top * up,
+            flank_top * low,
+            self.second_gap_m * c2,
+            flank_second * self.second_side_clearance_m.max(self.seated_gap_m),
+            flank_second * self.seated_gap_m,
+            self.oil_gap_m * c3,
+        ];
+        areas.map(|a| Orifice {
+            area_m2: a,
+            discharge: self.discharge,
+        })
+    }
+
+    /// Gas mass of volume k at pressure p [kg]: p V / (R T).
+    pub fn mass(&self, k: usize, p: f64) -> f64 {
+        p * self.volumes_m3[k] / (self.gas.gas_constant() * self.gas_temperature_k)
+    }
+
+    /// Check the pack's data; the error names the quantity and its value.
+    pub fn validate(&self) -> Result<(), String> {
+        let positive = |name: &str, v: f64| -> Result<(), String> {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(format!("{name} = {v} must be positive and finite"))
+            }
+        };
+        positive("bore", self.bore_m)?;
+        for (k, v) in self.volumes_m3.iter().enumerate() {
+            positive(&format!("volume {k}"), *v)?;
+        }
+        for (k, c) in self.land_clearance_m.iter().enumerate() {
+            positive(&format!("land clearance {k}"), *c)?;
+        }
+        positive("top ring side clearance", self.top.side_clearance_m)?;
+        positive("top ring radial width", self.top.radial_width_m)?;
+        positive("top ring mass", self.top.mass_per_length_kg_m)?;
+        positive("top ring hot gap", self.top.hot_gap_m)?;
+        positive("second ring gap", self.second_gap_m)?;
+        positive("oil ring gap", self.oil_gap_m)?;
+        positive("discharge coefficient", self.discharge)?;
+        positive("seated flank gap", self.seated_gap_m)?;
+        positive("gas temperature", self.gas_temperature_k)?;
+        if self.seated_gap_m >= self.top.side_clearance_m {
+            return Err("the seated flank gap must be below the side clearance".into());
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+
+    /// A pack like the turnbull preset's, for the gas-model tests.
+    pub fn test_pack() -> RingPack {
+        RingPack {
+            bore_m: 0.089,
+            volumes_m3: [0.5e-6, 0.12e-6, 0.19e-6, 0.12e-6, 0.15e-6],
+            land_clearance_m: [0.3e-3, 0.15e-3, 0.15e-3],
+            top: TopRingGroove {
+                side_clearance_m: 40e-6,
+                radial_width_m: 3.5e-3,
+                axial_height_m: 1.15e-3,
+                mass_per_length_kg_m: 7850.0 * 3.5e-3 * 1.15e-3,
+                hot_gap_m: 0.11e-3,
+                wetted_flank_width_m: 0.875e-3,
+            },
+            second_gap_m: 0.4e-3,
+            second_side_clearance_m: 40e-6,
+            second_radial_width_m: 3.5e-3,
+            oil_gap_m: 0.35e-3,
+            discharge: 0.7,
+            seated_gap_m: 1e-6,
+            gas: Gas::new(1.35, 287.0).unwrap(),
+            gas_temperature_k: 473.15,
+        }
+    }
+
+    #[test]
+    fn flank_gaps_follow_the_lift_and_never_close() {
+        let p = test_pack();
+        assert_eq!(p.top_flank_gaps(0.0), (40e-6, 1e-6));
+        assert_eq!(p.top_flank_gaps(40e-6), (1e-6, 40e-6));
+        let (u, l) = p.top_flank_gaps(15e-6);
+        assert!((u - 25e-6).abs() < 1e-18 && (l - 15e-6).abs() < 1e-18);
+        let o = p.orifices(0.0);
+        assert!(o.iter().all(|o| o.area_m2 > 0.0));
+        assert!((o[TOP_GAP].area_m2 - 0.11e-3 * 0.3e-3).abs() < 1e-18);
+        assert!(p.validate().is_ok());
+    }
+}
