@@ -249,7 +249,8 @@ fn at_crank(tr: &TracesOut, v: &[f64], crank: f64) -> f64 {
 // 1. Convergence
 // ---------------------------------------------------------------------------------------
 
-/// Convergence tables; returns each preset's default run (crank step 1.0, 61 nodes).
+/// Convergence tables; returns each preset's default run (crank step 1.0, the
+/// preset's default nodes).
 fn section_convergence(rn: &mut Runner, md: &mut String) -> Res<Vec<(&'static str, Run)>> {
     writeln!(md, "## 1. Convergence at the defaults of each preset\n")?;
     writeln!(
@@ -259,22 +260,25 @@ fn section_convergence(rn: &mut Runner, md: &mut String) -> Res<Vec<(&'static st
          grid is fine at the dead centres and coarse at mid-stroke (src/cycle/crank_grid.rs): \
          the crank step is the step at the dead centres, and the mid-stroke step is 6 times \
          it unless a row says otherwise, so halving the crank step halves both. Each row is \
-         compared with the default (crank step 1.0 deg, mid-stroke 6 deg, 61 nodes); the \
+         compared with the default (crank step 1.0 deg, mid-stroke 6 deg, the preset's nodes: \
+         61, or 101 for diesel-95x117, whose thin TDC film on a 2.5 mm face needs them); the \
          row with a 1 deg mid-stroke step is the uniform 1 deg grid. The wall time is this \
          machine's, single thread.\n",
         CONVERGENCE_TOLERANCE * 100.0
     )?;
-    // (dead-centre step, mid-stroke step (None: the default 6x), nodes)
-    let settings = [
-        (1.0, None, 61usize),
-        (1.0, Some(1.0), 61),
-        (0.5, None, 61),
-        (1.0, None, 121),
-        (0.5, None, 121),
-    ];
+
     let mut defaults = Vec::new();
     let mut verdicts = Vec::new();
     for preset in PRESETS {
+        // (dead-centre step, mid-stroke step (None: the default 6x), nodes)
+        let n = ringpack::presets::find(preset).map_or(61, |p| p.default_axial_nodes);
+        let settings = [
+            (1.0, None, n),
+            (1.0, Some(1.0), n),
+            (0.5, None, n),
+            (1.0, None, 2 * n - 1),
+            (0.5, None, 2 * n - 1),
+        ];
         writeln!(md, "### {preset}\n")?;
         writeln!(
             md,
@@ -341,7 +345,7 @@ fn section_convergence(rn: &mut Runner, md: &mut String) -> Res<Vec<(&'static st
                         && d.converged;
                     // The criterion is the row that halves the step and doubles the
                     // nodes together; the one-factor rows show each part's share.
-                    let criterion_row = step == 0.5 && mid.is_none() && nodes == 121;
+                    let criterion_row = step == 0.5 && mid.is_none() && nodes == 2 * n - 1;
                     let at = format!("step {step} deg, {nodes} nodes");
                     if criterion_row {
                         worst_fmep = (df, at.clone());
@@ -433,7 +437,7 @@ fn section_step_order(
         md,
         "The film at the default run's min-film angle (interpolated linearly between each \
          run's nodes) at crank steps 1, 0.5 and 0.25 deg (mid-stroke steps 6, 3 and 1.5 deg), \
-         61 nodes. Observed order \
+         the preset's default nodes. Observed order \
          p = log2(|h(1) - h(0.5)| / |h(0.5) - h(0.25)|); the extrapolated film is \
          h(0.25) - (h(0.5) - h(0.25)) / (2^p - 1), and the last column is the default's error \
          against it.\n"
@@ -452,9 +456,9 @@ fn section_step_order(
         for step in [0.5, 0.25] {
             let body = json!({
                 "preset": preset,
-                "solver": {"crank_step_deg": step, "axial_nodes": 61},
+                "solver": {"crank_step_deg": step},
             });
-            match rn.eval(&format!("{preset} step {step} nodes 61 (order)"), body) {
+            match rn.eval(&format!("{preset} step {step} (order)"), body) {
                 Ok(r) => {
                     let tr = r.traces();
                     film.push(at_crank(tr, &tr.min_film_um, angle));
@@ -905,7 +909,7 @@ fn section_turnbull(rn: &mut Runner, md: &mut String, base: &Run) -> Res<()> {
     writeln!(
         md,
         "3000 rpm, full load, the seed 000 Table 1 lubricant; JFO cavitation, exact \
-         Greenwood-Tripp integrals, crank step 1 deg at the dead centres and 6 deg at mid-stroke, 61 nodes.\n"
+         Greenwood-Tripp integrals, crank step 1 deg at the dead centres and 6 deg at mid-stroke, 61 nodes (101 for the diesel).\n"
     )?;
     writeln!(
         md,
@@ -1303,6 +1307,215 @@ fn section_plots(
 }
 
 // ---------------------------------------------------------------------------------------
+// 6b. Ring-pack gas flow
+// ---------------------------------------------------------------------------------------
+
+/// Trapped intake mass per cycle of a preset's built-in pressure model [kg]:
+/// p_intake V(IVC) / (R T_intake), with the model's 320 K.
+fn intake_mass_kg(preset: &str) -> f64 {
+    let p = ringpack::presets::find(preset).expect("a preset");
+    let strokes = if p.strokes == 2 {
+        ringpack::engine::Strokes::Two
+    } else {
+        ringpack::engine::Strokes::Four
+    };
+    let g = ringpack::engine::Geometry::new(
+        p.bore_mm * 1e-3,
+        p.crank_radius_mm * 1e-3,
+        p.rod_length_mm * 1e-3,
+        p.combustion.compression_ratio,
+        strokes,
+    )
+    .expect("preset geometry");
+    p.combustion.intake_pressure_bar * 1e5 * g.volume_m3(p.combustion.ivc_deg) / (287.0 * 320.0)
+}
+
+fn section_gas(
+    rn: &mut Runner,
+    md: &mut String,
+    img: &Path,
+    defaults: &[(&'static str, Run)],
+) -> Res<()> {
+    writeln!(
+        md,
+        "## 6b. Ring-pack gas flow
+"
+    )?;
+    writeln!(
+        md,
+        "The coupled gas model (src/gas/): five volumes (top land, top groove, second land, \
+         second groove, third land) between the cylinder and the crankcase, eight isentropic \
+         orifices (the rings' end gaps, the top ring's two flank clearances from its lift, the \
+         second ring's flanks, the oil ring), isothermal at the piston temperature, and the top \
+         ring's axial motion. Blow-by is the net gas mass into the crankcase per cycle; the \
+         gas mass balance is the cycle's |in - out - change stored| over the flow. The intake \
+         mass is the trapped charge of the built-in pressure model, p_intake V(IVC) / (R 320 K).\n"
+    )?;
+    writeln!(
+        md,
+        "| preset | blow-by [mg/cycle] | [L/min] | intake [mg/cycle] | blow-by share | leakage power [W] | friction power [W] | total loss [W] | ring off its lower flank | largest lift [um] | gas mass balance |"
+    )?;
+    writeln!(md, "|---|---|---|---|---|---|---|---|---|---|---|")?;
+    for (preset, run) in defaults {
+        let s = &run.resp.summary;
+        let intake = intake_mass_kg(preset) * 1e6;
+        let bb = s.blowby_mg_per_cycle.unwrap_or(f64::NAN);
+        writeln!(
+            md,
+            "| {preset} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.1e} |",
+            sig(bb, 3),
+            sig(s.blowby_l_per_min.unwrap_or(f64::NAN), 3),
+            sig(intake, 4),
+            pct(bb / intake),
+            sig(s.gas_leakage_power_w.unwrap_or(f64::NAN), 3),
+            sig(s.friction_power_w, 3),
+            sig(s.total_loss_power_w.unwrap_or(f64::NAN), 3),
+            pct(s.ring_lifted_share.unwrap_or(f64::NAN)),
+            sig(s.max_ring_lift_um.unwrap_or(f64::NAN), 3),
+            run.resp
+                .diagnostics
+                .gas_mass_balance_residual
+                .unwrap_or(f64::NAN)
+        )?;
+    }
+    writeln!(
+        md,
+        "\nPublished ranges: a passenger-car top ring at full load passes blow-by of order \
+         0.5-1.5 % of the intake mass; seed 000 reports total ring losses of about 278 W (60.3 W \
+         is its 21.7 % rise under CDA) for its SI engine, friction and leakage together. Ours \
+         are below both for turnbull2021-si. The reasons: the only steady leak path past a \
+         seated top ring here is its hot end gap (0.11 mm running gap times the 0.3 mm land \
+         clearance, 0.033 mm^2); a round bore and unworn liner, no ring twist, no radial \
+         collapse and no flow across the running face; and the flank clearance of a seated \
+         ring is a 0.01 um leakage gap. Real rings leak more through bore distortion (the 2D \
+         issue), twist and flutter. The pack dimensions are assumed (the preset notes): blow-by \
+         scales with them, not with the seeds.\n"
+    )?;
+    // End gap and tension sweeps.
+    writeln!(md, "### turnbull2021-si: end gap and tension\n")?;
+    writeln!(
+        md,
+        "| cold end gap [mm] | hot end gap [mm] | tension [N] | blow-by [mg/cycle] | leakage power [W] | FMEP [kPa] |"
+    )?;
+    writeln!(md, "|---|---|---|---|---|---|")?;
+    for (gap, tension) in [
+        (0.2, 11.5),
+        (0.3, 11.5),
+        (0.5, 11.5),
+        (0.3, 6.0),
+        (0.3, 30.0),
+    ] {
+        let body = json!({"design": {"end_gap_mm": gap, "tension_n": tension}});
+        match rn.eval(&format!("turnbull gap {gap} tension {tension}"), body) {
+            Ok(r) => {
+                let s = &r.resp.summary;
+                writeln!(
+                    md,
+                    "| {gap} | {} | {tension} | {} | {} | {} |",
+                    sig(s.hot_end_gap_mm, 3),
+                    sig(s.blowby_mg_per_cycle.unwrap_or(f64::NAN), 4),
+                    sig(s.gas_leakage_power_w.unwrap_or(f64::NAN), 4),
+                    sig(s.fmep_kpa, 4)
+                )?;
+            }
+            Err(e) => writeln!(md, "| {gap} | | {tension} | input error: {e} |||")?,
+        }
+    }
+    writeln!(
+        md,
+        "\nA larger gap gives more blow-by, by less than in proportion: the flank paths \
+         that open while the ring moves between its flanks carry a share that does not \
+         depend on the gap. Tension does not change the blow-by here (its only path to the \
+         gas is the friction force in the ring's axial balance): the trend 'more tension, less \
+         blow-by' needs the leak across the running face or the radial collapse that this \
+         model does not have.\n"
+    )?;
+    for (preset, run) in defaults {
+        let tr = run.traces();
+        let cycle = cycle_deg(preset);
+        let pres = format!("{preset}-gas-pressures.svg");
+        let flow = format!("{preset}-gas-flow.svg");
+        let lift = format!("{preset}-ring-lift.svg");
+        cycle_plot(
+            &img.join(&pres),
+            &format!("{preset}: pressures in the ring pack"),
+            "pressure [bar]",
+            cycle,
+            &[
+                Line {
+                    name: "cylinder",
+                    dashed: false,
+                    x: &tr.crank_deg,
+                    y: &tr.cylinder_pressure_bar,
+                    color: RED,
+                },
+                Line {
+                    name: "top land (above the ring)",
+                    dashed: true,
+                    x: &tr.crank_deg,
+                    y: &tr.top_land_pressure_bar,
+                    color: BLACK,
+                },
+                Line {
+                    name: "top groove (behind the ring)",
+                    dashed: true,
+                    x: &tr.crank_deg,
+                    y: &tr.back_pressure_bar,
+                    color: GREEN,
+                },
+                Line {
+                    name: "second land (below the ring)",
+                    dashed: false,
+                    x: &tr.crank_deg,
+                    y: &tr.second_land_pressure_bar,
+                    color: BLUE,
+                },
+            ],
+        )?;
+        cycle_plot(
+            &img.join(&flow),
+            &format!("{preset}: gas flows (+ toward the crankcase)"),
+            "mass flow [mg/s]",
+            cycle,
+            &[
+                Line {
+                    name: "past the top ring (gap and groove)",
+                    dashed: false,
+                    x: &tr.crank_deg,
+                    y: &tr.top_ring_leak_mg_per_s,
+                    color: RED,
+                },
+                Line {
+                    name: "into the crankcase (blow-by)",
+                    dashed: false,
+                    x: &tr.crank_deg,
+                    y: &tr.blowby_mg_per_s,
+                    color: BLUE,
+                },
+            ],
+        )?;
+        cycle_plot(
+            &img.join(&lift),
+            &format!("{preset}: top ring lift off its groove's lower flank"),
+            "lift [um]",
+            cycle,
+            &[Line {
+                name: "lift",
+                dashed: false,
+                x: &tr.crank_deg,
+                y: &tr.ring_lift_um,
+                color: BLACK,
+            }],
+        )?;
+        writeln!(
+            md,
+            "### {preset}\n\n![{preset} pack pressures](img/{pres})\n\n![{preset} gas flows](img/{flow})\n\n![{preset} ring lift](img/{lift})\n"
+        )?;
+    }
+    Ok(())
+}
+
+// ---------------------------------------------------------------------------------------
 // 7. How to read this
 // ---------------------------------------------------------------------------------------
 
@@ -1322,13 +1535,15 @@ fn section_reading(md: &mut String) -> Res<()> {
          step (section 1; the storage term is BDF2): the crank-step order table gives the \
          observed order and how far the default step is from the limit there. FMEP is \
          insensitive to it.",
-        "The gas below and behind the ring follows the uncoupled rule: the back pressure is \
-         the cylinder pressure and the below-ring pressure a fixed fraction of the cylinder's \
-         excess over the crankcase (`operating.below_ring_pressure_fraction`), not the \
-         labyrinth gas-flow model of seed 002 or 001's ring-pack flow. The load on the film \
-         near firing TDC, hence the minimum film there, depends directly on it.",
-        "No ring twist, no axial motion or flutter in the groove: the ring face is always \
-         square to the liner and the back pressure always acts.",
+        "The pressures above, behind and below the ring come from the coupled ring-pack gas \
+         model (section 6b), with pack dimensions assumed for every preset (the seeds give \
+         none). When the ring sits on its upper flank (late expansion to the intake stroke) \
+         the groove takes the second land's pressure, which then loads the film from behind: \
+         FMEP and the mid-stroke films differ from the uncoupled rule's for that reason \
+         (turnbull2021-si: 2.55 kPa uncoupled, about 2.65 kPa coupled).",
+        "The ring moves axially in its groove but does not twist: its face is always square to \
+         the liner. Radial collapse (the pressure above the ring beating the back pressure and \
+         the elastic pressure together) has no model here: such steps fail and are counted.",
         "Cylinder pressure comes from a single-zone Wiebe model calibrated to a peak; the seeds \
          show measured or simulated curves without numbers. Liner temperatures, ring tension, \
          crown height and some roughnesses are assumed where the seeds give none (the notes \
@@ -1445,6 +1660,8 @@ fn main() -> Res<()> {
     }
     eprintln!("6. plots");
     section_plots(&mut md, &img, &defaults, &points)?;
+    eprintln!("6b. gas");
+    section_gas(&mut rn, &mut md, &img, &defaults)?;
     section_reading(&mut md)?;
     section_diagnostics(&mut md, &rn, t0.elapsed().as_secs_f64())?;
 

@@ -172,8 +172,11 @@ pub struct PackPreset {
     /// Share of the top ring's radial width over which its flank clearances hold
     /// oil (squeeze damping of the lift) [-].
     pub flank_wetted_fraction: f64,
-    /// Leakage gap of a flank the ring sits on (surface roughness) [um].
+    /// Leakage gap of a flank the ring sits on: the effective height of the flow
+    /// path through the contact [um].
     pub seated_flank_gap_um: f64,
+    /// Clearance at which the ring touches a flank (the flanks' roughness) [um].
+    pub flank_contact_gap_um: f64,
 }
 
 /// One built-in engine.
@@ -207,6 +210,10 @@ pub struct Preset {
     pub operating: OperatingPreset,
     /// The ring pack for the gas-flow model.
     pub pack: PackPreset,
+    /// Default nodes across the ring face (the resolution at which halving the
+    /// crank step and doubling the nodes moves FMEP and the minimum film by under
+    /// 1 %, docs/validation.md section 1).
+    pub default_axial_nodes: usize,
     /// Every modelling choice the seeds do not fix.
     pub notes: &'static [&'static str],
 }
@@ -348,8 +355,10 @@ pub fn turnbull2021_si() -> Preset {
             ring_expansion_per_k: 11.5e-6,
             liner_expansion_per_k: 11.0e-6,
             flank_wetted_fraction: 0.25,
-            seated_flank_gap_um: 1.0,
+            seated_flank_gap_um: 0.01,
+            flank_contact_gap_um: 1.0,
         },
+        default_axial_nodes: 61,
         notes: &[
             "Geometry, materials, lubricant and roughness parameters: seed 000 Table 1.",
             "Ring pack for the gas model (seed 000 models the top ring's crevices only and gives no pack dimensions): lands 6 / 4.5 / 3.5 mm high with hot clearances 0.30 / 0.15 / 0.15 mm, 0.4 mm deep groove backs, 40 um side clearances, a 1.5 x 3.5 mm second ring with a 0.40 mm running gap, an oil ring with a 0.35 mm running gap; typical of an 89 mm SI piston.",
@@ -431,8 +440,13 @@ pub fn diesel_95x117() -> Preset {
             ring_expansion_per_k: 1.15e-5,
             liner_expansion_per_k: 11.0e-6,
             flank_wetted_fraction: 0.25,
-            seated_flank_gap_um: 1.0,
+            seated_flank_gap_um: 0.01,
+            flank_contact_gap_um: 1.0,
         },
+        // The 2.5 mm face with its 20 um crown and the thin film at firing TDC
+        // (lambda 0.5) need a finer grid than the SI ring: 61 nodes left the minimum
+        // film 2 % from the doubled grid.
+        default_axial_nodes: 101,
         notes: &[
             "Ring pack for the gas model: seed 001 names the chambers and throttles (assumptions 4-7) and the ring temperatures and expansion (Table 2: top ring 200 C, 1.15e-5 1/K) but no dimensions; lands 12 / 6 / 5 mm high with hot clearances 0.35 / 0.20 / 0.20 mm, 60 / 50 um side clearances, a 2 x 4 mm second ring with a 0.50 mm running gap, an oil ring with a 0.40 mm running gap, piston at 250 C: typical of a 95 mm diesel piston.",
             "Bore, stroke and speed range (800-7000 rpm): Table 1; liner and ring moduli and roughness: Table 2; Vogel constants: Table 4; density: Table 3.",
@@ -513,8 +527,10 @@ pub fn wolff_marine_2s() -> Preset {
             ring_expansion_per_k: 10.5e-6,
             liner_expansion_per_k: 11.0e-6,
             flank_wetted_fraction: 0.25,
-            seated_flank_gap_um: 2.0,
+            seated_flank_gap_um: 0.02,
+            flank_contact_gap_um: 2.0,
         },
+        default_axial_nodes: 61,
         notes: &[
             "Ring pack for the gas model: seed 002 Fig. 2 has four rings and nine volumes but gives no dimensions; here the top and second ring with their grooves and lands, and rings 3 and 4 lumped into one orifice (running gap 2.5 mm) into the scavenge space. Lands 30 / 25 / 25 mm high with hot clearances 1.5 / 1.2 / 1.2 mm, 0.3 mm side clearances, cast-iron rings (10.5e-6 1/K) at 220 C in a cast-iron liner, piston at 250 C: assumed, typical of a 580 mm crosshead piston.",
             "Bore, stroke, speed: Table 1. Load points (Table 2 and text): 25/50/75/100 % at 66/83/95/105 rpm, scavenge 1.36/2.14/2.99/3.85 bar, peak pressure 83/112/141/156 bar: set operating.speed_rpm, operating.intake_pressure_bar and operating.peak_pressure_bar.",

@@ -267,8 +267,6 @@ pub const MAX_MID_STROKE_STEP_DEG: f64 = 20.0;
 pub const GAS_GAMMA: f64 = 1.35;
 /// Gas constant of the ring-pack gas [J/(kg K)].
 pub const GAS_CONSTANT: f64 = 287.0;
-/// Default nodes across the face.
-pub const DEFAULT_AXIAL_NODES: usize = 61;
 
 /// Parse a request body; the error names the JSON path of the bad field.
 pub fn parse(body: &str) -> Result<EvalRequest, InputError> {
@@ -681,6 +679,7 @@ pub fn resolve(req: &EvalRequest) -> Result<Resolved, InputError> {
             oil_gap_m: pk.oil_ring_hot_gap_mm * 1e-3,
             discharge: pk.discharge_coefficient,
             seated_gap_m: pk.seated_flank_gap_um * 1e-6,
+            flank_contact_gap_m: pk.flank_contact_gap_um * 1e-6,
             gas: crate::gas::Gas::new(GAS_GAMMA, GAS_CONSTANT)
                 .expect("the built-in gas constants are valid"),
             gas_temperature_k: piston_t_c + 273.15,
@@ -705,7 +704,7 @@ pub fn resolve(req: &EvalRequest) -> Result<Resolved, InputError> {
         MAX_MID_STROKE_STEP_DEG,
         "deg (at least solver.crank_step_deg)",
     )?;
-    let nodes = sv.axial_nodes.unwrap_or(DEFAULT_AXIAL_NODES);
+    let nodes = sv.axial_nodes.unwrap_or(preset.default_axial_nodes);
     check("solver.axial_nodes", nodes as f64, 11.0, 2001.0, "")?;
     let max_cycles = sv.max_cycles.unwrap_or(8);
     check("solver.max_cycles", max_cycles as f64, 1.0, 50.0, "")?;

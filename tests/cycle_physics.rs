@@ -32,8 +32,9 @@ fn jfo_film_mass_balance_holds_at_every_step_for_every_preset() {
 fn halving_the_step_and_doubling_the_nodes_moves_fmep_and_film_under_one_percent() {
     for p in ringpack::presets::PRESET_NAMES {
         let base = run(&format!(r#"{{"preset":"{p}"}}"#));
+        let nodes = 2 * ringpack::presets::find(p).unwrap().default_axial_nodes - 1;
         let fine = run(&format!(
-            r#"{{"preset":"{p}","solver":{{"crank_step_deg":0.5,"axial_nodes":121}}}}"#
+            r#"{{"preset":"{p}","solver":{{"crank_step_deg":0.5,"axial_nodes":{nodes}}}}}"#
         ));
         assert!(fine.diagnostics.converged, "{p}: {:?}", fine.diagnostics);
         let d_fmep = (fine.summary.fmep_kpa / base.summary.fmep_kpa - 1.0).abs();

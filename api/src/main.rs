@@ -37,6 +37,17 @@ fn fail(code: u8, error: &serde_json::Value) -> ExitCode {
     ExitCode::from(code)
 }
 
+/// Write the result to standard output. A closed pipe (`ringpack eval | head`) or
+/// any other write error ends the command with exit code 1, never a panic.
+fn emit(text: &str) -> ExitCode {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match writeln!(out, "{text}").and_then(|_| out.flush()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(_) => ExitCode::from(1),
+    }
+}
+
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(c) => c,
@@ -48,8 +59,7 @@ fn main() -> ExitCode {
     match cli.command {
         Command::Presets => {
             let v = serde_json::json!({ "presets": ringpack::presets::all() });
-            println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
-            ExitCode::SUCCESS
+            emit(&serde_json::to_string_pretty(&v).unwrap_or_default())
         }
         Command::Eval { file } => {
             let mut body = String::new();
@@ -66,13 +76,7 @@ fn main() -> ExitCode {
             let t0 = Instant::now();
             let clock = move || t0.elapsed().as_secs_f64() * 1e3;
             match ringpack::report::evaluate(&body, &clock) {
-                Ok(resp) => {
-                    println!(
-                        "{}",
-                        serde_json::to_string_pretty(&resp).unwrap_or_default()
-                    );
-                    ExitCode::SUCCESS
-                }
+                Ok(resp) => emit(&serde_json::to_string_pretty(&resp).unwrap_or_default()),
                 Err(e) => fail(
                     2,
                     &serde_json::json!({

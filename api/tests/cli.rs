@@ -122,6 +122,13 @@ fn out_of_range_values_name_the_field_value_and_range() {
     );
     expect_error(r#"{"operating":{"speed_rpm":0}}"#, "operating.speed_rpm");
     expect_error(r#"{"solver":{"axial_nodes":3}}"#, "solver.axial_nodes");
+    // A cold gap smaller than its thermal closure: the ring butts.
+    let v = expect_error(r#"{"design":{"end_gap_mm":0.1}}"#, "design.end_gap_mm");
+    assert!(v["message"].as_str().unwrap().contains("butts"), "{v}");
+    expect_error(
+        r#"{"solver":{"gas_model":"labyrinth"}}"#,
+        "solver.gas_model",
+    );
     // The mid-stroke step may not be finer than the dead-centre step.
     let v = expect_error(
         r#"{"solver":{"crank_step_deg":2,"max_crank_step_deg":1}}"#,

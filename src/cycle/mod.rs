@@ -102,7 +102,7 @@ pub struct StepRecord {
 
 /// Relative change of the ring friction below which the film-gas coupling of a
 /// step has converged [-].
-const COUPLING_TOLERANCE: f64 = 1e-6;
+const COUPLING_TOLERANCE: f64 = 1e-5;
 /// Friction per unit circumference below which the coupling residual is taken
 /// relative to this floor instead [N/m].
 const COUPLING_FRICTION_FLOOR_N_PER_M: f64 = 1.0;

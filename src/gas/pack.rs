@@ -20,8 +20,10 @@
 //!   above the ring: the gap's axial channel outside the piston).
 //! * Flank clearances: area pi (D - a) s_f, s_f the clearance on that side of the
 //!   ring (the top ring's from its lift; the second ring sits on its lower flank).
-//!   A flank in contact keeps a leakage gap of [`RingPack::seated_gap_m`] (surface
-//!   roughness) so that no area is ever zero.
+//!   A flank in contact keeps a leakage gap of [`RingPack::seated_gap_m`] (the
+//!   flow path left through the contact; 0.05 um for the presets) so that no area
+//!   is ever zero. The orifice law over-predicts the flow of a clearance of a few
+//!   um, which is viscous there; the ring spends little time at such clearances.
 //! * Top-land annulus: area pi D delta_1 (large: the top land's pressure follows
 //!   the cylinder's closely, seed 001 assumption 6).
 //! * The oil ring (or, for the marine preset, the rings below the second one) is a
@@ -113,8 +115,13 @@ pub struct RingPack {
     pub oil_gap_m: f64,
     /// Discharge coefficient of every orifice [-].
     pub discharge: f64,
-    /// Leakage gap of a flank in contact [m].
+    /// Leakage gap of a flank in contact [m]: the effective height of the flow
+    /// path left between a seated ring and its flank.
     pub seated_gap_m: f64,
+    /// Clearance at which a flank closing on the ring makes contact (the flanks'
+    /// roughness) [m]: the ring seats there, and the squeeze film of the closing
+    /// clearance is not thinner.
+    pub flank_contact_gap_m: f64,
     /// The gas.
     pub gas: Gas,
     /// Gas temperature in every volume (the piston's) [K].
@@ -128,6 +135,16 @@ impl RingPack {
         let s = self.top.side_clearance_m;
         let z = lift_m.clamp(0.0, s);
         ((s - z).max(self.seated_gap_m), z.max(self.seated_gap_m))
+    }
+
+    /// Squeeze-film clearances of the upper and lower flank at lift `z`: the
+    /// clearances, but not below the contact gap [m].
+    pub fn top_squeeze_gaps(&self, lift_m: f64) -> (f64, f64) {
+        let (u, l) = self.top_flank_gaps(lift_m);
+        (
+            u.max(self.flank_contact_gap_m),
+            l.max(self.flank_contact_gap_m),
+        )
     }
 
     /// The orifices at top-ring lift `lift_m`.
@@ -182,9 +199,15 @@ impl RingPack {
         positive("oil ring gap", self.oil_gap_m)?;
         positive("discharge coefficient", self.discharge)?;
         positive("seated flank gap", self.seated_gap_m)?;
+        positive("flank contact gap", self.flank_contact_gap_m)?;
         positive("gas temperature", self.gas_temperature_k)?;
-        if self.seated_gap_m >= self.top.side_clearance_m {
-            return Err("the seated flank gap must be below the side clearance".into());
+        if self.seated_gap_m >= self.top.side_clearance_m
+            || 2.0 * self.flank_contact_gap_m >= self.top.side_clearance_m
+        {
+            return Err(
+                "the seated flank gap and twice the flank contact gap must be below the side clearance"
+                    .into(),
+            );
         }
         Ok(())
     }
@@ -213,7 +236,8 @@ pub(crate) mod tests {
             second_radial_width_m: 3.5e-3,
             oil_gap_m: 0.35e-3,
             discharge: 0.7,
-            seated_gap_m: 1e-6,
+            seated_gap_m: 0.05e-6,
+            flank_contact_gap_m: 1e-6,
             gas: Gas::new(1.35, 287.0).unwrap(),
             gas_temperature_k: 473.15,
         }
@@ -222,8 +246,9 @@ pub(crate) mod tests {
     #[test]
     fn flank_gaps_follow_the_lift_and_never_close() {
         let p = test_pack();
-        assert_eq!(p.top_flank_gaps(0.0), (40e-6, 1e-6));
-        assert_eq!(p.top_flank_gaps(40e-6), (1e-6, 40e-6));
+        assert_eq!(p.top_flank_gaps(0.0), (40e-6, 0.05e-6));
+        assert_eq!(p.top_flank_gaps(40e-6), (0.05e-6, 40e-6));
+        assert_eq!(p.top_squeeze_gaps(0.0), (40e-6, 1e-6));
         let (u, l) = p.top_flank_gaps(15e-6);
         assert!((u - 25e-6).abs() < 1e-18 && (l - 15e-6).abs() < 1e-18);
         let o = p.orifices(0.0);

@@ -22,8 +22,9 @@
 //! there, it moves with the piston (seed 001 eq 10: the contact force decides); when
 //! the net force reverses, it lifts (seed 002 eq 7). Time stepping: backward Euler in
 //! the velocity with the squeeze coefficient at the start of the step; a ring that
-//! reaches the flank it moves toward (clearance below twice the seated gap) stops
-//! there (the squeeze film has taken its momentum).
+//! reaches the flank it moves toward (clearance below the flank contact gap, the
+//! flanks' roughness) stops there (the squeeze film has taken its momentum). The
+//! squeeze film is never thinner than the contact gap.
 
 use super::pack::RingPack;
 
@@ -63,7 +64,7 @@ pub fn gas_force(pack: &RingPack, p_top_land: f64, p_second_land: f64) -> f64 {
 pub fn step(pack: &RingPack, old: Lift, f_ext: f64, eta: f64, dt: f64) -> (Lift, Seat, f64) {
     let s = pack.top.side_clearance_m;
     let m = pack.top.mass_per_length_kg_m;
-    let seat_tol = 2.0 * pack.seated_gap_m;
+    let seat_tol = pack.flank_contact_gap_m;
     let on_lower = old.z_m <= 0.0;
     let on_upper = old.z_m >= s;
     if on_lower && f_ext <= 0.0 {
@@ -80,7 +81,7 @@ pub fn step(pack: &RingPack, old: Lift, f_ext: f64, eta: f64, dt: f64) -> (Lift,
         return (Lift { z_m: s, v_m_s: 0.0 }, Seat::Upper, f_ext);
     }
     // Moving: the squeeze film of the clearance that closes.
-    let (up, low) = pack.top_flank_gaps(old.z_m);
+    let (up, low) = pack.top_squeeze_gaps(old.z_m);
     let rising = if old.v_m_s != 0.0 {
         old.v_m_s > 0.0
     } else {
@@ -162,7 +163,7 @@ mod tests {
             assert_eq!(seat, Seat::Moving);
             l = n;
         }
-        let (up, _) = p.top_flank_gaps(l.z_m);
+        let (up, _) = p.top_squeeze_gaps(l.z_m);
         let w = p.top.wetted_flank_width_m;
         let vt = f * up.powi(3) / (eta * w.powi(3));
         assert!((l.v_m_s / vt - 1.0).abs() < 0.02, "{} vs {vt}", l.v_m_s);

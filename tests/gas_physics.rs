@@ -1,0 +1,92 @@
+//! The ring-pack gas model inside the coupled cycle: conservation and trends
+//! (DESIGN, Verification 2 and 5; issue 3). The orifice closed forms, the steady
+//! chain and the ring's equation of motion are unit-tested in `src/gas/`.
+
+use ringpack::report::{evaluate, EvalResponse};
+
+fn run(body: &str) -> EvalResponse {
+    evaluate(body, &|| 0.0).unwrap_or_else(|e| panic!("{body}: {e:?}"))
+}
+
+#[test]
+fn gas_mass_is_conserved_over_the_periodic_cycle_on_every_preset() {
+    // Cylinder outflow = crankcase inflow + change of the stored mass, to 1e-6.
+    for p in ["turnbull2021-si", "diesel-95x117", "wolff-marine-2s"] {
+        let r = run(&format!(r#"{{"preset":"{p}"}}"#));
+        let d = &r.diagnostics;
+        assert!(d.converged, "{p}: {d:?}");
+        let res = d.gas_mass_balance_residual.expect("coupled by default");
+        assert!(res < 1e-6, "{p}: {res}");
+        assert_eq!(d.gas_failed_steps, 0, "{p}");
+        let bb = r.summary.blowby_mg_per_cycle.unwrap();
+        assert!(bb > 0.0, "{p}: blow-by {bb}");
+    }
+}
+
+#[test]
+fn a_larger_end_gap_gives_more_blowby() {
+    let bb = |g: f64| {
+        run(&format!(r#"{{"design":{{"end_gap_mm":{g}}}}}"#))
+            .summary
+            .blowby_mg_per_cycle
+            .unwrap()
+    };
+    let (a, b, c) = (bb(0.2), bb(0.3), bb(0.5));
+    assert!(a < b && b < c, "{a} {b} {c}");
+    // Hot gaps 0.010, 0.110 and 0.310 mm: more than twice the blow-by from the
+    // first to the second.
+    assert!(b > 2.0 * a, "{a} {b}");
+}
+
+#[test]
+fn the_top_ring_lifts_in_late_expansion_where_the_land_below_is_at_higher_pressure() {
+    // Seed 002 Fig. 7: the ring leaves its lower flank late in the expansion, when
+    // the second-land pressure exceeds the falling top-land pressure.
+    let r = run(r#"{"include_traces":true}"#);
+    let t = r.traces.unwrap();
+    let lift_at = t
+        .crank_deg
+        .iter()
+        .zip(&t.ring_lift_um)
+        .position(|(c, z)| *c > 20.0 && *c < 180.0 && *z > 1.0)
+        .expect("the ring lifts in the expansion stroke");
+    let crank = t.crank_deg[lift_at];
+    assert!(crank > 90.0, "lifts at {crank} deg");
+    assert!(
+        t.second_land_pressure_bar[lift_at] > t.top_land_pressure_bar[lift_at],
+        "at {crank} deg: below {} bar, above {} bar",
+        t.second_land_pressure_bar[lift_at],
+        t.top_land_pressure_bar[lift_at]
+    );
+    // Near firing TDC the gas holds it on its lower flank.
+    let tdc = t.crank_deg.iter().position(|c| *c > 5.0).unwrap();
+    assert_eq!(t.ring_lift_um[tdc], 0.0);
+    // The groove fills from the top land there: back pressure follows the cylinder.
+    assert!(t.back_pressure_bar[tdc] > 0.9 * t.cylinder_pressure_bar[tdc]);
+}
+
+#[test]
+fn the_uncoupled_rule_stays_an_option() {
+    let r = run(r#"{"solver":{"gas_model":"uncoupled"},"include_traces":true}"#);
+    assert!(r.diagnostics.converged);
+    assert!(r.summary.blowby_mg_per_cycle.is_none());
+    assert!(r.diagnostics.gas_mass_balance_residual.is_none());
+    let t = r.traces.unwrap();
+    // Above and behind: the cylinder pressure.
+    assert_eq!(t.back_pressure_bar, t.cylinder_pressure_bar);
+}
+
+#[test]
+fn leakage_and_friction_add_to_the_total_loss() {
+    let s = run("{}").summary;
+    let total = s.total_loss_power_w.unwrap();
+    let leak = s.gas_leakage_power_w.unwrap();
+    assert!(leak > 0.0);
+    assert!((total - leak - s.friction_power_w).abs() < 1e-9 * total);
+    // 1 mg per cycle at 3000 rpm (25 cycles/s) is 0.025 g/s, or 1.245 L/min at
+    // 101.325 kPa and 20 C.
+    let bb = s.blowby_mg_per_cycle.unwrap();
+    let lpm = s.blowby_l_per_min.unwrap();
+    let rho = 101_325.0 / (287.0 * 293.15);
+    assert!((lpm - bb * 1e-6 * 1500.0 / rho * 1e3).abs() < 1e-9 * lpm);
+}
