@@ -668,7 +668,6 @@ pub fn resolve(req: &EvalRequest) -> Result<Resolved, InputError> {
             top: crate::gas::TopRingGroove {
                 side_clearance_m: s1,
                 radial_width_m: a1,
-                axial_height_m: b1,
                 mass_per_length_kg_m: preset.ring_density_kg_m3 * a1 * b1,
                 hot_gap_m,
                 wetted_flank_width_m: pk.flank_wetted_fraction * a1,

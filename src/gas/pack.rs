@@ -83,8 +83,6 @@ pub struct TopRingGroove {
     pub side_clearance_m: f64,
     /// Ring radial width a [m].
     pub radial_width_m: f64,
-    /// Ring axial height b [m].
-    pub axial_height_m: f64,
     /// Ring mass per unit circumference rho a b [kg/m].
     pub mass_per_length_kg_m: f64,
     /// Hot end gap [m].
@@ -226,7 +224,6 @@ pub(crate) mod tests {
             top: TopRingGroove {
                 side_clearance_m: 40e-6,
                 radial_width_m: 3.5e-3,
-                axial_height_m: 1.15e-3,
                 mass_per_length_kg_m: 7850.0 * 3.5e-3 * 1.15e-3,
                 hot_gap_m: 0.11e-3,
                 wetted_flank_width_m: 0.875e-3,
