@@ -333,7 +333,10 @@ components:
         emission inputs only on a spark-ignition preset, the AFR range of the
         preset's fuel, `afr` and `equivalence_ratio` not both, deactivated
         cylinders fewer than the cylinders, traces of equal length ascending
-        within one cycle, a complete set of oil viscosity constants), and a
+        within one cycle, a complete set of oil viscosity constants;
+        `operating.bore_distortion`, `solver.circumferential_nodes` and
+        `solver.film_2d_crank_deg` only with `solver.fidelity` = 2d, each
+        distortion order once, the 2d crank angles within one cycle), and a
         work estimate above the service's `--max-work`.
       properties:
         preset: {$ref: "#/components/schemas/PresetName"}
@@ -431,6 +434,21 @@ components:
           properties:
             cylinders: {type: [integer, "null"], minimum: 1, maximum: 32}
             deactivated: {type: [integer, "null"], minimum: 0, maximum: 31}
+        bore_distortion:
+          type: [array, "null"]
+          maxItems: 8
+          description: |
+            Out-of-roundness of the bore, Fourier orders of its radius (theta from
+            the ring's gap); needs solver.fidelity = 2d. Each order at most once.
+          items:
+            type: object
+            additionalProperties: false
+            required: [order, amplitude_um]
+            properties:
+              order: {type: integer, minimum: 2, maximum: 12}
+              amplitude_um: {type: number, minimum: 0, maximum: 100, description: "Amplitude of the radius [um]; where the ring sits at TDC when amplitude_bdc_um is given"}
+              amplitude_bdc_um: {type: [number, "null"], minimum: 0, maximum: 100, description: "Amplitude where the ring sits at BDC; linear in depth between"}
+              phase_deg: {type: [number, "null"], minimum: -360, maximum: 360}
     Solver:
       type: [object, "null"]
       additionalProperties: false
@@ -446,6 +464,14 @@ components:
         cavitation_pressure_kpa: {type: [number, "null"], minimum: 0, maximum: 500}
         gas_model: {type: [string, "null"], enum: [coupled, uncoupled, null]}
         gas_substep_deg: {type: [number, "null"], minimum: 0.01, maximum: 2}
+        fidelity: {type: [string, "null"], enum: ["1d", "2d", null], description: "1d (default): axisymmetric film; 2d: the film at stations around the ring, the ring bent into its bore"}
+        circumferential_nodes: {type: [integer, "null"], minimum: 8, maximum: 96, description: "2d only: film stations around the ring (default 24)"}
+        film_2d_crank_deg:
+          type: [array, "null"]
+          minItems: 1
+          maxItems: 16
+          items: {type: number, minimum: 0, maximum: 720}
+          description: "2d only: crank angles of the circumferential film (default 0, 15, 90, 180, and 540 on a four-stroke); within one cycle (360 on a two-stroke)"
     JobStatus:
       type: string
       enum: [queued, running, succeeded, failed, cancelled]
@@ -524,3 +550,13 @@ components:
         traces: {type: object}
         diagnostics: {type: object}
         engine: {type: object}
+        circumferential:
+          type: object
+          description: |
+            solver.fidelity = 2d: the stations (theta_deg from the gap), the
+            conformability figure max_ring_bore_gap_um (the largest ring-bore gap
+            over the cycle) with its crank angle, min_contact_share,
+            max_face_leak_area_mm2, the film around the ring at the chosen crank
+            angles (snapshots: min_film_um, ring_bore_gap_um, film and asperity
+            load and friction per station), per-step traces with include_traces,
+            and the conformity solves' counts and largest violation.

@@ -2,7 +2,9 @@
 //! across the face): one full cycle from a cold start, the full run to
 //! periodicity, and a single film + load-balance step.
 //!
-//! `cargo bench --bench cycle` (about a minute). Results are discussed in
+//! The `2d` fidelity's full run, round and distorted bore.
+//!
+//! `cargo bench --bench cycle` (about two minutes). Results are discussed in
 //! `docs/performance.md`.
 
 use criterion::{black_box, criterion_group, criterion_main, BatchSize, Criterion};
@@ -150,6 +152,21 @@ fn bench_cycle(c: &mut Criterion) {
 
     c.bench_function("run to periodicity (default)", |b| {
         b.iter(|| ringpack::cycle::run(black_box(&case)))
+    });
+
+    // The `2d` fidelity at its default 24 stations: a round bore (every station
+    // the same film, solved once), and a light ring (5 N) in a bore with an
+    // order-4 distortion of 8 um (every station its own film, in parallel).
+    let round = case_of(r#"{"solver":{"fidelity":"2d"}}"#);
+    c.bench_function("run to periodicity, 2d, round bore", |b| {
+        b.iter(|| ringpack::cycle::run(black_box(&round)))
+    });
+    let distorted = case_of(
+        r#"{"design":{"tension_n":5},"solver":{"fidelity":"2d"},
+            "operating":{"bore_distortion":[{"order":4,"amplitude_um":8}]}}"#,
+    );
+    c.bench_function("run to periodicity, 2d, order-4 bore, 5 N ring", |b| {
+        b.iter(|| ringpack::cycle::run(black_box(&distorted)))
     });
 
     // One step at mid-stroke of the intake stroke (crank 450 deg = 90 deg after the

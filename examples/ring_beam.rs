@@ -4,7 +4,9 @@
 //! ring formula, the pinched closed ring, and the split ring's gap closure under
 //! end forces and under uniform pressure, each at three node counts; then the
 //! split ring's conformability to a distorted bore (ring::conformability) for
-//! three tensions and three orders, and the plot docs/img/conformability.svg.
+//! three tensions and three orders, and the plot docs/img/conformability.svg;
+//! then the `2d` cycle (cycle::circumferential) against `1d` in a round bore
+//! and over ovality for a light and a heavy ring: the tables of docs/ring.md.
 //!
 //!     cargo run --release --example ring_beam
 
@@ -75,6 +77,7 @@ fn main() {
     }
     println!();
     conformability(s).expect("conformability");
+    cycle_2d();
 }
 
 /// Conformability of the split ring (0.3 mm gap, 241 nodes) to a bore of one
@@ -160,4 +163,72 @@ fn conformability(s: RingSection) -> Result<(), Box<dyn std::error::Error>> {
     root.present()?;
     println!("\nwrote {}", path.display());
     Ok(())
+}
+
+/// The `2d` cycle of turnbull2021-si: against `1d` in a round bore (liner at
+/// one temperature), then a 5 N and a 25 N ring in bores of order 4 with 0, 4
+/// and 8 um, and the default ring over orders 2 and 3 (24 stations).
+fn cycle_2d() {
+    // The conformity table's cost (the QPs before the march).
+    let body = r#"{"design":{"tension_n":5},"operating":{"bore_distortion":[{"order":4,"amplitude_um":8}]},"solver":{"fidelity":"2d"}}"#;
+    let case = ringpack::request::resolve(&ringpack::request::parse(body).unwrap())
+        .unwrap()
+        .case;
+    let t = std::time::Instant::now();
+    let st = ringpack::cycle::circumferential::RingStations::build(
+        &case,
+        case.circumferential.as_ref().unwrap(),
+    )
+    .unwrap();
+    println!(
+        "\nconformity table: {} QPs on {} beam nodes, {} interior-point iterations, in {:.0} ms",
+        st.qp_solves,
+        st.beam_nodes,
+        st.qp_iterations,
+        t.elapsed().as_secs_f64() * 1e3
+    );
+    let run = |body: &str| {
+        ringpack::report::evaluate(body, &|| 0.0).unwrap_or_else(|e| panic!("{body}: {e:?}"))
+    };
+    let one = run(r#"{"operating":{"liner_temperature_c":100}}"#);
+    let two = run(r#"{"operating":{"liner_temperature_c":100},"solver":{"fidelity":"2d"}}"#);
+    println!();
+    println!("| round bore | FMEP [kPa] | min film [um] | blow-by [mg/cycle] |");
+    println!("| --- | --- | --- | --- |");
+    for (name, r) in [("1d", &one), ("2d, 24 stations", &two)] {
+        println!(
+            "| {name} | {:.5} | {:.5} | {:.5} |",
+            r.summary.fmep_kpa,
+            r.summary.min_film_um,
+            r.summary.blowby_mg_per_cycle.unwrap_or(0.0)
+        );
+    }
+    println!();
+    println!("| tension [N] | bore | largest ring-bore gap [um] | least in contact | largest leak area [mm^2] | blow-by [mg/cycle] | FMEP [kPa] | min film [um] |");
+    println!("| --- | --- | --- | --- | --- | --- | --- | --- |");
+    let mut cases: Vec<(f64, String)> = Vec::new();
+    for t in [5.0, 25.0] {
+        for a in [0.0, 4.0, 8.0] {
+            cases.push((t, format!(r#"[{{"order":4,"amplitude_um":{a}}}]"#)));
+        }
+    }
+    for (k, a) in [(2, 30.0), (3, 15.0)] {
+        cases.push((11.5, format!(r#"[{{"order":{k},"amplitude_um":{a}}}]"#)));
+    }
+    for (t, orders) in cases {
+        let r = run(&format!(
+            r#"{{"design":{{"tension_n":{t}}},"operating":{{"bore_distortion":{orders}}},"solver":{{"fidelity":"2d"}}}}"#
+        ));
+        let c = r.circumferential.as_ref().expect("2d");
+        println!(
+            "| {t} | {} | {:.3} | {:.0} % | {:.4} | {:.4} | {:.4} | {:.4} |",
+            orders.replace('"', ""),
+            c.max_ring_bore_gap_um,
+            100.0 * c.min_contact_share,
+            c.max_face_leak_area_mm2,
+            r.summary.blowby_mg_per_cycle.unwrap_or(0.0),
+            r.summary.fmep_kpa,
+            r.summary.min_film_um
+        );
+    }
 }

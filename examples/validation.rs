@@ -2119,6 +2119,12 @@ fn main() -> Res<()> {
     section_gas(&mut rn, &mut md, &img, &defaults)?;
     eprintln!("6c. emissions and CDA");
     section_emissions(&mut rn, &mut md, &img)?;
+    md.push_str(
+        "## 6d. The ring: curved beam, conformability and the `2d` film\n\n\
+         In [ring.md](ring.md): the curved-beam model against closed forms, the ring's\n\
+         conformability to an out-of-round bore, and the `2d` cycle against `1d` and\n\
+         over ovality (tables from `cargo run --release --example ring_beam`).\n\n",
+    );
     section_reading(&mut md)?;
     section_diagnostics(&mut md, &rn, t0.elapsed().as_secs_f64())?;
 

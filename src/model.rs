@@ -128,6 +128,37 @@ pub struct EmissionsCase {
     pub fuel_per_cycle_kg: f64,
 }
 
+/// One order of the bore's distortion (DESIGN item 10), its amplitude varying
+/// linearly with the ring's depth in the bore.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DistortionOrder {
+    /// Fourier order k (2: ovality, 3: trefoil, 4: four lobes, ...).
+    pub order: u32,
+    /// Amplitude of the radius A_k [m] where the top ring sits at top dead centre.
+    pub amplitude_tdc_m: f64,
+    /// Amplitude A_k [m] where it sits at bottom dead centre.
+    pub amplitude_bdc_m: f64,
+    /// Phase phi_k [rad], theta = 0 being the ring's gap.
+    pub phase_rad: f64,
+}
+
+/// The circumferential (`2d`) fidelity: the ring's stations around the bore and
+/// what bends the ring there (see [`crate::cycle::circumferential`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Circumferential {
+    /// Film stations around the ring (each a 1D film across the face).
+    pub stations: usize,
+    /// Ring section and material of the curved-beam model.
+    pub section: crate::ring::beam::RingSection,
+    /// Bore distortion orders (empty: a round bore).
+    pub distortion: Vec<DistortionOrder>,
+    /// Thermal expansion coefficient of the liner [1/K]: the bore grows with the
+    /// liner temperature along the stroke, about the mean that sets the hot gap.
+    pub liner_expansion_per_k: f64,
+    /// Crank angles [deg] at which the circumferential film is reported.
+    pub snapshot_crank_deg: Vec<f64>,
+}
+
 /// One case: everything the cycle needs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Case {
@@ -147,6 +178,8 @@ pub struct Case {
     pub ring: RingElastic,
     /// Surface pair.
     pub surfaces: Surfaces,
+    /// `Some`: the circumferential (`2d`) fidelity; `None`: axisymmetric (`1d`).
+    pub circumferential: Option<Circumferential>,
     /// Pressures around the ring.
     pub gas: GasRule,
     /// Oil film available on the liner ahead of the ring [m]; `None` = flooded.

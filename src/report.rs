@@ -183,6 +183,107 @@ pub struct EvalResponse {
     /// The engine's sums (with `operating.engine`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub engine: Option<EngineOut>,
+    /// `solver.fidelity = 2d`: the circumferential film and the ring's
+    /// conformability.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub circumferential: Option<CircumferentialOut>,
+}
+
+/// What the `2d` fidelity adds (boundary units).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CircumferentialOut {
+    /// Film stations around the ring.
+    pub stations: usize,
+    /// Station angles from the ring's gap [deg].
+    pub theta_deg: Vec<f64>,
+    /// The conformability figure: the largest ring-bore gap over the cycle [um].
+    pub max_ring_bore_gap_um: f64,
+    /// Where it occurs [deg crank].
+    pub max_ring_bore_gap_crank_deg: f64,
+    /// The least share of the ring in contact with the bore over the cycle [-].
+    pub min_contact_share: f64,
+    /// The largest leakage area past the face (the ring-bore gap around the
+    /// ring) [mm^2].
+    pub max_face_leak_area_mm2: f64,
+    /// The film around the ring at the chosen crank angles.
+    pub snapshots: Vec<SnapshotOut>,
+    /// Per crank step (with `include_traces`): the largest ring-bore gap [um].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_ring_bore_gap_um_trace: Option<Vec<f64>>,
+    /// Per crank step (with `include_traces`): the leakage area past the face
+    /// [mm^2].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub face_leak_area_mm2_trace: Option<Vec<f64>>,
+    /// Beam nodes of the conformity solves.
+    pub beam_nodes: usize,
+    /// Conformity problems solved (tabulated over back pressure and depth).
+    pub conformity_solves: usize,
+    /// Their interior-point iterations in all.
+    pub conformity_iterations: usize,
+    /// Largest violation of their contact conditions (relative).
+    pub conformity_violation: f64,
+}
+
+/// The film around the ring at one crank angle.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SnapshotOut {
+    /// The crank angle asked for [deg].
+    pub requested_deg: f64,
+    /// The crank-grid node it fell on [deg].
+    pub crank_deg: f64,
+    /// Pressure behind the ring [bar].
+    pub back_pressure_bar: f64,
+    /// Minimum film at each station [um].
+    pub min_film_um: Vec<f64>,
+    /// Ring-bore gap at each station [um].
+    pub ring_bore_gap_um: Vec<f64>,
+    /// Film load at each station [N/m].
+    pub film_load_n_per_m: Vec<f64>,
+    /// Asperity load at each station [N/m].
+    pub asperity_load_n_per_m: Vec<f64>,
+    /// Friction at each station [N/m], + toward the head.
+    pub friction_n_per_m: Vec<f64>,
+}
+
+fn circumferential_out(
+    c: &crate::cycle::circumferential::CircumferentialResult,
+    steps: &[crate::cycle::StepRecord],
+    traces: bool,
+) -> CircumferentialOut {
+    let (k_max, g_max) = c
+        .max_gap_m
+        .iter()
+        .enumerate()
+        .fold((0, 0.0f64), |b, (k, g)| if *g > b.1 { (k, *g) } else { b });
+    let um = |v: &[f64]| v.iter().map(|x| x * 1e6).collect::<Vec<_>>();
+    CircumferentialOut {
+        stations: c.theta_deg.len(),
+        theta_deg: c.theta_deg.clone(),
+        max_ring_bore_gap_um: g_max * 1e6,
+        max_ring_bore_gap_crank_deg: steps.get(k_max).map_or(0.0, |s| s.crank_deg),
+        min_contact_share: c.contact_share.iter().copied().fold(1.0, f64::min),
+        max_face_leak_area_mm2: c.leak_area_m2.iter().copied().fold(0.0, f64::max) * 1e6,
+        snapshots: c
+            .snapshots
+            .iter()
+            .map(|s| SnapshotOut {
+                requested_deg: s.requested_deg,
+                crank_deg: s.crank_deg,
+                back_pressure_bar: s.back_pressure_pa * 1e-5,
+                min_film_um: um(&s.min_film_m),
+                ring_bore_gap_um: um(&s.gap_m),
+                film_load_n_per_m: s.film_load_n_per_m.clone(),
+                asperity_load_n_per_m: s.asperity_load_n_per_m.clone(),
+                friction_n_per_m: s.friction_n_per_m.clone(),
+            })
+            .collect(),
+        max_ring_bore_gap_um_trace: traces.then(|| um(&c.max_gap_m)),
+        face_leak_area_mm2_trace: traces.then(|| c.leak_area_m2.iter().map(|a| a * 1e6).collect()),
+        beam_nodes: c.beam_nodes,
+        conformity_solves: c.qp_solves,
+        conformity_iterations: c.qp_iterations,
+        conformity_violation: c.qp_violation,
+    }
 }
 
 /// The engine's figures: its cylinders in their modes, summed at equal brake
@@ -318,6 +419,10 @@ pub fn response(r: &Resolved, out: &CycleResult, wall_ms: f64) -> EvalResponse {
             max_coupling_residual: d.max_coupling_residual,
         },
         engine: None,
+        circumferential: out
+            .circumferential
+            .as_ref()
+            .map(|c| circumferential_out(c, &out.steps, r.include_traces)),
     }
 }
 

@@ -194,6 +194,26 @@ pub struct OperatingInput {
     /// The engine: its cylinders and how many are deactivated. With it, the
     /// evaluation covers the engine (`engine` in the response).
     pub engine: Option<EngineInput>,
+    /// Out-of-roundness of the bore (Fourier orders of its radius); needs
+    /// `solver.fidelity = 2d`. Absent: a round bore.
+    pub bore_distortion: Option<Vec<BoreOrderInput>>,
+}
+
+/// One Fourier order of the bore's distortion, boundary units.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BoreOrderInput {
+    /// Order k (2 to 12).
+    pub order: u32,
+    /// Amplitude of the radius [um] (where the ring sits at top dead centre when
+    /// `amplitude_bdc_um` is given; everywhere otherwise).
+    pub amplitude_um: f64,
+    /// Amplitude where the ring sits at bottom dead centre [um]; between the two
+    /// it varies linearly with the ring's depth. Absent: the same as
+    /// `amplitude_um` (a distortion uniform along the bore).
+    pub amplitude_bdc_um: Option<f64>,
+    /// Phase [deg]: the angle of a lobe from the ring's gap.
+    pub phase_deg: Option<f64>,
 }
 
 /// Cylinder modes (DESIGN item 2).
@@ -219,7 +239,7 @@ pub struct EngineInput {
 }
 
 /// Solver settings, boundary units.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SolverInput {
     /// Crank step at the dead centres [deg].
@@ -245,7 +265,35 @@ pub struct SolverInput {
     pub gas_model: Option<GasModelInput>,
     /// Largest sub-step of the gas model [deg].
     pub gas_substep_deg: Option<f64>,
+    /// `1d` (default: an axisymmetric film) or `2d` (the film at stations around
+    /// the ring, the ring bent by the bore it sits in).
+    pub fidelity: Option<FidelityInput>,
+    /// `2d`: film stations around the ring.
+    pub circumferential_nodes: Option<usize>,
+    /// `2d`: crank angles [deg] at which the circumferential film is reported.
+    pub film_2d_crank_deg: Option<Vec<f64>>,
 }
+
+/// Fidelity names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum FidelityInput {
+    /// Axisymmetric film.
+    #[serde(rename = "1d")]
+    OneD,
+    /// Film at stations around the ring, with the ring's conformability.
+    #[serde(rename = "2d")]
+    TwoD,
+}
+
+/// `2d` default film stations around the ring.
+pub const DEFAULT_CIRCUMFERENTIAL_NODES: usize = 24;
+/// `2d` default crank angles of the circumferential film [deg] (0 = firing TDC):
+/// firing TDC, near peak pressure, mid-stroke and BDC of the expansion stroke;
+/// a four-stroke cycle adds the BDC before compression, where the back pressure
+/// is lowest and the ring least conforming.
+pub const DEFAULT_FILM_2D_CRANK_DEG: [f64; 4] = [0.0, 15.0, 90.0, 180.0];
+/// Largest number of bore distortion orders.
+pub const MAX_BORE_ORDERS: usize = 8;
 
 /// Gas model names.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -403,7 +451,7 @@ pub fn resolve(req: &EvalRequest) -> Result<Resolved, InputError> {
     })?;
     let d = req.design.unwrap_or_default();
     let op = req.operating.clone().unwrap_or_default();
-    let sv = req.solver.unwrap_or_default();
+    let sv = req.solver.clone().unwrap_or_default();
 
     // ---- engine ----
     let strokes = if preset.strokes == 2 {
@@ -758,6 +806,7 @@ pub fn resolve(req: &EvalRequest) -> Result<Resolved, InputError> {
                 wetted_flank_width_m: pk.flank_wetted_fraction * a1,
                 elastic_pressure_pa: ring.elastic_pressure(bore),
                 back_depth_m: d[0],
+                face_leak_area_m2: 0.0,
             },
             second_gap_m: pk.second_ring_hot_gap_mm * 1e-3,
             second_side_clearance_m: s2,
@@ -884,6 +933,7 @@ pub fn resolve(req: &EvalRequest) -> Result<Resolved, InputError> {
             "deg",
         )?,
     };
+    let circumferential = resolve_circumferential(&sv, &op, &preset, &ring, cycle_deg, bore)?;
     let surfaces = Surfaces {
         sigma_ring_m: surfaces_p.ring_roughness_um * 1e-6,
         sigma_liner_m: surfaces_p.liner_roughness_um * 1e-6,
@@ -928,9 +978,150 @@ pub fn resolve(req: &EvalRequest) -> Result<Resolved, InputError> {
             oil_supply_m,
             solver,
             emissions,
+            circumferential,
         },
         include_traces: req.include_traces.unwrap_or(false),
     })
+}
+
+/// The `2d` fidelity's case: film stations, the ring's section, the bore's
+/// distortion and the crank angles of the circumferential film. A bore
+/// distortion asks for the `2d` film: with `1d` it is an error, not ignored.
+fn resolve_circumferential(
+    sv: &SolverInput,
+    op: &OperatingInput,
+    preset: &Preset,
+    ring: &RingElastic,
+    cycle_deg: f64,
+    bore_m: f64,
+) -> Result<Option<crate::model::Circumferential>, InputError> {
+    let fidelity = sv.fidelity.unwrap_or(FidelityInput::OneD);
+    if fidelity == FidelityInput::OneD {
+        for (field, given) in [
+            ("operating.bore_distortion", op.bore_distortion.is_some()),
+            (
+                "solver.circumferential_nodes",
+                sv.circumferential_nodes.is_some(),
+            ),
+            ("solver.film_2d_crank_deg", sv.film_2d_crank_deg.is_some()),
+        ] {
+            if given {
+                return Err(InputError::other(
+                    field,
+                    None,
+                    "only with solver.fidelity = \"2d\"",
+                    format!(
+                        "{field} needs solver.fidelity = \"2d\" (the 1d film is axisymmetric: \
+                         it cannot hold a ring bent around the bore)"
+                    ),
+                ));
+            }
+        }
+        return Ok(None);
+    }
+    let stations = sv
+        .circumferential_nodes
+        .unwrap_or(DEFAULT_CIRCUMFERENTIAL_NODES);
+    check(
+        "solver.circumferential_nodes",
+        stations as f64,
+        8.0,
+        96.0,
+        "",
+    )?;
+    let orders = op.bore_distortion.as_deref().unwrap_or(&[]);
+    if orders.len() > MAX_BORE_ORDERS {
+        return Err(InputError::other(
+            "operating.bore_distortion",
+            Some(orders.len().to_string()),
+            &format!("at most {MAX_BORE_ORDERS} orders"),
+            format!(
+                "operating.bore_distortion has {} orders; at most {MAX_BORE_ORDERS}",
+                orders.len()
+            ),
+        ));
+    }
+    let mut distortion = Vec::with_capacity(orders.len());
+    for (i, o) in orders.iter().enumerate() {
+        let f = format!("operating.bore_distortion[{i}]");
+        check(&format!("{f}.order"), f64::from(o.order), 2.0, 12.0, "")?;
+        if orders[..i].iter().any(|p| p.order == o.order) {
+            return Err(InputError::other(
+                &format!("{f}.order"),
+                Some(o.order.to_string()),
+                "each order once",
+                format!("{f}.order = {}: that order is already given", o.order),
+            ));
+        }
+        let a_tdc = check(
+            &format!("{f}.amplitude_um"),
+            o.amplitude_um,
+            0.0,
+            100.0,
+            "um",
+        )?;
+        let a_bdc = check(
+            &format!("{f}.amplitude_bdc_um"),
+            o.amplitude_bdc_um.unwrap_or(a_tdc),
+            0.0,
+            100.0,
+            "um",
+        )?;
+        let phase = check(
+            &format!("{f}.phase_deg"),
+            o.phase_deg.unwrap_or(0.0),
+            -360.0,
+            360.0,
+            "deg",
+        )?;
+        distortion.push(crate::model::DistortionOrder {
+            order: o.order,
+            amplitude_tdc_m: a_tdc * 1e-6,
+            amplitude_bdc_m: a_bdc * 1e-6,
+            phase_rad: phase.to_radians(),
+        });
+    }
+    let angles = sv.film_2d_crank_deg.clone().unwrap_or_else(|| {
+        let mut a = DEFAULT_FILM_2D_CRANK_DEG.to_vec();
+        if cycle_deg > 360.0 {
+            a.push(540.0);
+        }
+        a
+    });
+    if angles.is_empty() || angles.len() > 16 {
+        return Err(InputError::other(
+            "solver.film_2d_crank_deg",
+            Some(angles.len().to_string()),
+            "1 to 16 angles",
+            format!(
+                "solver.film_2d_crank_deg has {} angles; 1 to 16",
+                angles.len()
+            ),
+        ));
+    }
+    for (i, a) in angles.iter().enumerate() {
+        check(
+            &format!("solver.film_2d_crank_deg[{i}]"),
+            *a,
+            0.0,
+            cycle_deg,
+            "deg (one cycle from firing TDC)",
+        )?;
+    }
+    let a = preset.ring_radial_thickness_mm * 1e-3;
+    Ok(Some(crate::model::Circumferential {
+        stations,
+        section: crate::ring::beam::RingSection {
+            radius_m: 0.5 * (bore_m - a),
+            radial_thickness_m: a,
+            axial_height_m: ring.axial_height_m,
+            youngs_modulus_pa: ring.youngs_modulus_pa,
+            density_kg_m3: preset.ring_density_kg_m3,
+        },
+        distortion,
+        liner_expansion_per_k: preset.pack.liner_expansion_per_k,
+        snapshot_crank_deg: angles,
+    }))
 }
 
 /// The engine around the cylinder, for the CDA modes and the engine sums.

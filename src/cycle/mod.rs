@@ -1,5 +1,7 @@
 //! The coupled time march over the engine cycle (seed 000, solution steps 1-7;
-//! DESIGN items 8, 9 and 14), axisymmetric (1D) fidelity.
+//! DESIGN items 8, 9 and 14), axisymmetric (`1d`: one film track for the ring)
+//! or circumferential (`2d`: a track per station around the ring, see
+//! [`circumferential`]).
 //!
 //! At every crank step: kinematics and the liner temperature at the ring's
 //! position give the sliding speed and the oil state; the gas rule gives the edge
@@ -12,12 +14,17 @@
 //! * [`load_balance`]: the per-step solve, with its bracketed fallback.
 //! * [`gas_rule`]: the pressures above, behind and below the ring.
 //! * [`summary`]: cycle integrals (friction work, FMEP, minimum film, shares).
+//! * [`track`]: one film track and its time history.
+//! * [`circumferential`]: the `2d` stations, the ring's conformity, the common
+//!   load balance of all stations.
 
+pub mod circumferential;
 pub mod crank_grid;
 pub mod gas_rule;
 pub mod load_balance;
 pub mod predictor;
 pub mod summary;
+pub mod track;
 
 use crate::contact::{GreenwoodTripp, Roughness};
 use crate::film::friction::{friction, Asperities, FrictionPerLength};
@@ -25,9 +32,10 @@ use crate::film::{FilmGrid, FilmSettings, FilmSolver, FilmState, FlowRoughness, 
 use crate::gas::pack::{TOP_FACE, TOP_GAP, TOP_LOWER_FLANK, TO_CRANKCASE};
 use crate::gas::{GasState, GasStep, StepInput, Trajectory};
 use crate::model::{Case, GasRule};
+use circumferential::{CircumferentialResult, CircumferentialTrace, RingStations};
 pub use crank_grid::CrankGrid;
 use load_balance::{solve_step, StepOutcome};
-use predictor::Predictor;
+use track::{Common, Track};
 
 pub use summary::{CycleSummary, Diagnostics};
 
@@ -128,6 +136,8 @@ pub struct CycleResult {
     pub summary: CycleSummary,
     /// Convergence and accuracy figures.
     pub diagnostics: Diagnostics,
+    /// `2d`: the circumferential film and the ring's conformity.
+    pub circumferential: Option<CircumferentialResult>,
 }
 
 /// The asperity law seen by the friction integral, with its Gaussian tail cut where
@@ -226,7 +236,15 @@ pub fn work_estimate(case: &Case) -> f64 {
         GasRule::Coupled { .. } => 2.0 * case.geometry.strokes.cycle_deg() / set.gas_substep_deg,
         GasRule::Uncoupled { .. } => 0.0,
     };
-    set.max_cycles as f64 * (film + gas)
+    // `2d`: every station's film, each step's load balance taking about four
+    // trials of a fixed-clearance solve (about one Newton iteration each against
+    // the joint Newton's three), so about 1.5 x the 1D film per station; and the
+    // conformity table's QPs (65 of them, 81 ms in all on 139 beam nodes).
+    let (film, table) = match &case.circumferential {
+        None => (film, 0.0),
+        Some(c) => (film * 1.5 * c.stations as f64, 2.0e5),
+    };
+    set.max_cycles as f64 * (film + gas) + table
 }
 
 /// The Greenwood-Tripp law of the case's surface pair (seed 000 eq 10-13).
@@ -283,32 +301,29 @@ pub fn run(case: &Case) -> CycleResult {
     let p_e = case.ring.elastic_pressure(bore);
     let sigma = case.surfaces.sigma();
     let gt = contact_law(case);
-    let mut solver = film_solver(case);
+    let solver = film_solver(case);
     let n = solver.grid().len();
     let stroke = geo.stroke_m();
 
     let p0 = case.cylinder_pressure.at(0.0);
-    let mut state = FilmState::flooded(n, p0, 2.0 * sigma);
-    // Time scheme: BDF2 for the storage (squeeze and film content) term,
-    // d M/dt ~ (3 M^n - 4 M^(n-1) + M^(n-2)) / (2 dt) = (M^n - M_hist) / dt_eff with
-    // M_hist = (4 M^(n-1) - M^(n-2)) / 3 and dt_eff = 2 dt / 3, so the film solver
-    // sees the backward-Euler form it is written for. Second order (the minimum film
-    // near TDC converged only at first order with backward Euler); the first step
-    // of the march, without two past levels, is backward Euler.
-    let mut mass_prev = vec![0.0; n]; // M^(n-1)
-    let mut mass_prev2 = vec![0.0; n]; // M^(n-2)
-    let mut mass_hist = vec![0.0; n];
-    let mut mass_next = vec![0.0; n];
+    // Time scheme: BDF2 for the storage (squeeze and film content) term, in the
+    // backward-Euler form the film solver is written for (see `track::Track::
+    // history`). Second order (the minimum film near TDC converged only at first
+    // order with backward Euler); the first step of the march, without two past
+    // levels, is backward Euler.
     let mut have_two_levels = false;
-    let mut predictor = Predictor::new(n);
-    // The film before the prediction of the current step: kept while the ring is
-    // collapsed.
-    let mut film_before = state.clone();
-    let mut eta_node = vec![0.0; n];
-    {
+    // The film tracks: one for the axisymmetric ring, one per station around it in
+    // `2d` (with the ring's conformity table).
+    let stations = case
+        .circumferential
+        .as_ref()
+        .map(|circ| RingStations::build(case, circ).expect("the stations of a validated case"));
+    let mut tracks: Vec<Track> = {
         let oil = case
             .lubricant
             .at_temperature(case.liner_temperature.at(0.0, stroke));
+        let state = FilmState::flooded(n, p0, 2.0 * sigma);
+        let zero = vec![0.0; n];
         let c = StepConditions {
             oil: &oil,
             u: 0.0,
@@ -317,12 +332,22 @@ pub fn run(case: &Case) -> CycleResult {
             p_upper: p0,
             p_cav: set.cavitation_pressure_pa,
             theta_inlet: 1.0,
-            mass_prev: &mass_prev,
+            mass_prev: &zero,
         };
-        solver.stored_mass(&c, &state, &mut mass_next);
-        mass_prev.copy_from_slice(&mass_next);
-    }
-
+        let first = Track::new(solver, state, &c);
+        let count = stations.as_ref().map_or(1, RingStations::len);
+        vec![first; count]
+    };
+    let s_count = tracks.len();
+    let mut delta = vec![0.0; s_count];
+    let mut theta_inlets = vec![1.0; s_count];
+    let mut per_station = vec![FrictionPerLength::default(); s_count];
+    let mut ring_slope = -2.0;
+    // The station whose film each station copies (itself where it was solved).
+    let mut rep: Vec<usize> = (0..s_count).collect();
+    let mut circ_record = stations
+        .as_ref()
+        .map(|st| CircumferentialTrace::new(st, case, &grid));
     let mut steps = vec![StepRecord::default(); n_steps];
     type CycleTrace = (Vec<f64>, f64, Vec<f64>, f64);
     let mut prev_cycle: Option<CycleTrace> = None;
@@ -334,7 +359,7 @@ pub fn run(case: &Case) -> CycleResult {
     // The gas model, when coupled: its state at the previous node, the friction on
     // the ring of the previous step (the first guess of the coupling), and the
     // stored gas mass at the start of the current cycle.
-    let gas_model = match &case.gas {
+    let mut gas_model = match &case.gas {
         GasRule::Coupled {
             pack,
             crankcase_pressure_pa,
@@ -380,6 +405,8 @@ pub fn run(case: &Case) -> CycleResult {
     let mut gas_mass_balance_residual = 0.0;
     let mut friction_guess = 0.0;
     let mut gas_trajectory = Trajectory::default();
+    // The back pressure that set the face leak area of the last gas step.
+    let mut leak_back_pa = 0.0;
     while cycles < set.max_cycles.max(1) {
         if let (Some((g, _)), Some(st)) = (&gas_model, &gas_state) {
             gas_mass_at_cycle_start = st.stored_mass(g.pack());
@@ -400,58 +427,36 @@ pub fn run(case: &Case) -> CycleResult {
             } else {
                 grid.crank_deg[k - 1]
             };
-            let theta_inlet = match case.oil_supply_m {
-                None => 1.0,
-                Some(h_oil) => {
-                    // Lagged one step: the inlet gap of the previous step.
-                    let hs_in = if u >= 0.0 {
-                        solver.grid().hs_node[0]
-                    } else {
-                        solver.grid().hs_node[n - 1]
-                    };
-                    let h_in = crate::film::flow_factors::average_gap(state.h_m + hs_in, sigma).0;
-                    (h_oil / h_in).min(1.0)
-                }
-            };
-            let dt_eff = if have_two_levels {
-                // Variable-step BDF2 with w = dt_n / dt_(n-1):
-                // dM/dt ~ [(1+2w)/(1+w) M^n - (1+w) M^(n-1) + w^2/(1+w) M^(n-2)] / dt_n
-                //       = (M^n - M_hist) / dt_eff,
-                // M_hist = ((1+w)^2 M^(n-1) - w^2 M^(n-2)) / (1+2w),
-                // dt_eff = dt_n (1+w) / (1+2w); w = 1 gives the constant-step form.
-                let w = dt / dt_before;
-                let den = 1.0 + 2.0 * w;
-                let (c1, c2) = ((1.0 + w) * (1.0 + w) / den, w * w / den);
-                for i in 0..n {
-                    mass_hist[i] = c1 * mass_prev[i] - c2 * mass_prev2[i];
-                }
-                dt * (1.0 + w) / den
-            } else {
-                mass_hist.copy_from_slice(&mass_prev);
-                dt
-            };
-            film_before.clone_from(&state);
-            predictor.predict(&mut state, dt, set.cavitation_pressure_pa);
+            for (t, th) in tracks.iter().zip(theta_inlets.iter_mut()) {
+                *th = t.theta_inlet(case.oil_supply_m, u, sigma);
+            }
+            let mut dt_eff = dt;
+            for t in tracks.iter_mut() {
+                dt_eff = t.history(have_two_levels, dt, dt_before);
+                t.film_before.clone_from(&t.state);
+                t.predictor
+                    .predict(&mut t.state, dt, set.cavitation_pressure_pa);
+            }
             // Film and gas together: the gas step (from the previous node's state)
             // gives the pressures around the ring for the film; the film's friction
             // moves the ring in its groove, which changes the gas flow areas. Repeat
             // until the friction the gas step used is the one the film gives, or the
             // gas step cannot depend on it (the ring sat on a flank throughout, held
-            // by more than the change of friction).
+            // by more than the change of friction). In `2d` the ring's conformity
+            // follows the back pressure, and the leak past its face goes to the gas.
             let gas_start = gas_state;
             gas_trajectory.clear();
             let mut coupling_iterations = 0;
             let mut coupling_residual;
-            let mut last_film: Option<(
-                StepOutcome,
-                FrictionPerLength,
-                StepConditions,
-                gas_rule::RingPressures,
-            )> = None;
-            let (out, fr, c, pr, gas_out, gas_end) = loop {
+            let mut last_film: Option<(StepOutcome, FrictionPerLength, gas_rule::RingPressures)> =
+                None;
+            let (out, fr, pr, gas_out, gas_end) = loop {
                 coupling_iterations += 1;
-                let (pr, gas_out, gas_end) = match (&gas_model, gas_start) {
+                let (pr, gas_out, gas_end) = match (&mut gas_model, gas_start) {
                     (Some((g, p_cc)), Some(start)) => {
+                        if let Some(st) = &stations {
+                            g.set_face_leak_area(st.conformity(s, leak_back_pa).2);
+                        }
                         let mut st = start;
                         let o = g.advance_warm(
                             &mut st,
@@ -481,57 +486,104 @@ pub fn run(case: &Case) -> CycleResult {
                         None,
                     ),
                 };
-                let c = StepConditions {
+                let common = Common {
                     oil: &oil,
                     u,
-                    dt: dt_eff,
+                    dt_eff,
                     p_lower: pr.below_pa,
                     p_upper: pr.above_pa,
                     p_cav: set.cavitation_pressure_pa,
-                    theta_inlet,
-                    mass_prev: &mass_hist,
                 };
                 let detached = gas_end.is_some_and(|g| g.face_gap_m > 0.0);
+                // The leak area this pass's gas used came from the back pressure
+                // of the pass before: the coupling also waits for it to settle.
+                let leak_change = match &stations {
+                    Some(st) => {
+                        let used = st.conformity(s, leak_back_pa).2;
+                        let now = st.conformity(s, pr.back_pa).2;
+                        leak_back_pa = pr.back_pa;
+                        (now - used).abs() / now.max(used).max(1e-300)
+                    }
+                    None => 0.0,
+                };
                 // A later pass whose gas gives the film the pressures it was just
                 // solved with (to COUPLING_PRESSURE_TOLERANCE of its load): the film
                 // would return the friction this gas step used, so keep it.
-                if let Some((l_out, l_fr, l_c, l_pr)) = last_film {
+                if let Some((l_out, l_fr, l_pr)) = last_film {
                     let scale = p_e + pr.back_pa;
                     let d = ((pr.above_pa - l_pr.above_pa).abs())
                         .max((pr.back_pa - l_pr.back_pa).abs())
                         .max((pr.below_pa - l_pr.below_pa).abs())
                         / scale;
-                    if !detached && d <= COUPLING_PRESSURE_TOLERANCE {
+                    if !detached
+                        && d <= COUPLING_PRESSURE_TOLERANCE
+                        && leak_change <= COUPLING_TOLERANCE
+                    {
                         coupling_residual = d;
-                        break (l_out, l_fr, l_c, l_pr, gas_out, gas_end);
+                        break (l_out, l_fr, l_pr, gas_out, gas_end);
                     }
                 }
                 let (out, fr) = if detached {
                     // The ring is collapsed (gas::collapse): its face stands off the
                     // liner on a gas gap, no film carries it and nothing shears the
                     // oil left on the liner. The film keeps its last solution.
-                    state.clone_from(&film_before);
+                    for t in tracks.iter_mut() {
+                        t.state.clone_from(&t.film_before);
+                    }
                     let out = StepOutcome {
                         converged: true,
                         ..StepOutcome::default()
                     };
+                    per_station.fill(FrictionPerLength::default());
                     (out, FrictionPerLength::default())
                 } else {
                     let load = (p_e + pr.back_pa) * b;
-                    let out: StepOutcome =
-                        solve_step(&mut solver, &c, &mut state, load, &gt, sigma);
+                    let out: StepOutcome = match &stations {
+                        None => {
+                            let t = &mut tracks[0];
+                            let c = common.with(&t.mass_hist, theta_inlets[0]);
+                            solve_step(&mut t.solver, &c, &mut t.state, load, &gt, sigma)
+                        }
+                        Some(st) => {
+                            st.gaps(s, pr.back_pa, &mut delta);
+                            circumferential::solve_ring(
+                                &mut tracks,
+                                &common,
+                                &theta_inlets,
+                                &delta,
+                                &st.length_m,
+                                load,
+                                &gt_law,
+                                sigma,
+                                &mut ring_slope,
+                                &mut rep,
+                            )
+                        }
+                    };
                     total_iterations += out.iterations;
-                    eta_node.copy_from_slice(solver.node_viscosity(&c, &state));
-                    let fr = friction(
-                        solver.grid(),
-                        &state,
-                        &c,
-                        solver.roughness(),
-                        set.cavitation,
-                        &gt_law,
-                        case.surfaces.boundary_shear_coefficient,
-                        Some(&eta_node),
-                    );
+                    for (j, t) in tracks.iter_mut().enumerate() {
+                        if rep[j] != j {
+                            per_station[j] = per_station[rep[j]];
+                            continue;
+                        }
+                        let c = common.with(&t.mass_hist, theta_inlets[j]);
+                        t.eta_node
+                            .copy_from_slice(t.solver.node_viscosity(&c, &t.state));
+                        per_station[j] = friction(
+                            t.solver.grid(),
+                            &t.state,
+                            &c,
+                            t.solver.roughness(),
+                            set.cavitation,
+                            &gt_law,
+                            case.surfaces.boundary_shear_coefficient,
+                            Some(&t.eta_node),
+                        );
+                    }
+                    let fr = match &stations {
+                        None => per_station[0],
+                        Some(st) => circumferential::ring_average(&per_station, &st.length_m),
+                    };
                     (out, fr)
                 };
                 let f_new = fr.viscous + fr.boundary;
@@ -545,44 +597,62 @@ pub fn run(case: &Case) -> CycleResult {
                 } else {
                     change / f_new.abs().max(COUPLING_FRICTION_FLOOR_N_PER_M)
                 };
-                let done = independent
+                coupling_residual = coupling_residual.max(leak_change);
+                let done = (independent && leak_change <= COUPLING_TOLERANCE)
                     || coupling_residual <= COUPLING_TOLERANCE
                     || coupling_iterations >= COUPLING_MAX_ITERATIONS;
                 friction_guess = f_new;
                 if done {
-                    break (out, fr, c, pr, gas_out, gas_end);
+                    break (out, fr, pr, gas_out, gas_end);
                 }
-                last_film = if detached {
-                    None
-                } else {
-                    Some((out, fr, c, pr))
-                };
+                last_film = if detached { None } else { Some((out, fr, pr)) };
             };
             if let Some(st) = gas_end {
                 gas_state = Some(st);
             }
             let face_gap = gas_end.map_or(0.0, |g| g.face_gap_m);
+            let common = Common {
+                oil: &oil,
+                u,
+                dt_eff,
+                p_lower: pr.below_pa,
+                p_upper: pr.above_pa,
+                p_cav: set.cavitation_pressure_pa,
+            };
             let mass_balance_residual = if face_gap > 0.0 {
                 // Collapsed: the film was not solved. The next attached step starts
                 // from the last film, backward Euler from its stored mass, and the
                 // predictor from no history.
-                predictor.reset();
+                for t in tracks.iter_mut() {
+                    t.predictor.reset();
+                }
                 have_two_levels = false;
                 0.0
             } else {
-                predictor.record(&state, dt);
-                let bal = solver.mass_balance(&c, &state);
-                solver.stored_mass(&c, &state, &mut mass_next);
-                mass_prev2.copy_from_slice(&mass_prev);
-                mass_prev.copy_from_slice(&mass_next);
                 have_two_levels = true;
-                bal.relative_residual
+                let mut worst = 0.0f64;
+                for j in 0..tracks.len() {
+                    if rep[j] == j {
+                        worst = worst.max(tracks[j].advance(&common, theta_inlets[j], dt));
+                    } else {
+                        let (src, dst) = tracks.split_at_mut(j);
+                        dst[0].copy_from(&src[rep[j]]);
+                    }
+                }
+                worst
             };
+            let h_min = tracks
+                .iter()
+                .map(|t| t.state.h_m)
+                .fold(f64::INFINITY, f64::min);
+            if let (Some(trace), Some(st)) = (&mut circ_record, &stations) {
+                trace.record(k, st, s, pr.back_pa, &tracks, &per_station);
+            }
             let f_total = (fr.viscous + fr.boundary) * face_length;
             *rec = StepRecord {
                 crank_deg: crank,
                 piston_velocity: vp,
-                min_film_m: state.h_m + face_gap,
+                min_film_m: h_min + face_gap,
                 friction_n: f_total,
                 viscous_friction_n: fr.viscous * face_length,
                 boundary_friction_n: fr.boundary * face_length,
@@ -670,5 +740,6 @@ pub fn run(case: &Case) -> CycleResult {
         steps,
         summary,
         diagnostics,
+        circumferential: circ_record.map(CircumferentialTrace::finish),
     }
 }

@@ -11,6 +11,7 @@
 pub mod flow_factors;
 pub mod friction;
 pub mod reynolds;
+pub mod reynolds2d;
 pub mod tridiag;
 
 pub use reynolds::{

@@ -261,6 +261,12 @@ impl GasStep {
         &self.pack
     }
 
+    /// Set the leakage area past the top ring's face of a ring that does not
+    /// conform to its bore [m^2] (see [`super::pack::TopRingGroove`]).
+    pub fn set_face_leak_area(&mut self, area_m2: f64) {
+        self.pack.top.face_leak_area_m2 = area_m2;
+    }
+
     /// Advance `state` over one crank step.
     pub fn advance(&self, state: &mut GasState, input: &StepInput) -> StepOutput {
         self.advance_warm(state, input, &mut Trajectory::default())

@@ -27,6 +27,8 @@
 //!   um, which is viscous there; the ring spends little time at such clearances.
 //! * Top ring face: area pi D g_f, g_f the gas gap between the face and the liner
 //!   while the ring is collapsed radially ([`super::collapse`]); zero otherwise.
+//!   Plus, where the ring does not conform to an out-of-round bore, the ring-bore
+//!   gap around it, int g(theta) R dtheta (`2d` fidelity; 0 for a round bore).
 //! * Top-land annulus: area pi D delta_1 (large: the top land's pressure follows
 //!   the cylinder's closely, seed 001 assumption 6).
 //! * The oil ring (or, for the marine preset, the rings below the second one) is a
@@ -101,6 +103,10 @@ pub struct TopRingGroove {
     /// Radial depth of the groove behind the ring d [m]: how far a collapsing ring
     /// can move inward.
     pub back_depth_m: f64,
+    /// Leakage area past the face of a ring that does not conform to its bore
+    /// [m^2]: the ring-bore gap summed around the ring (`2d` fidelity,
+    /// [`crate::cycle::circumferential`]); 0 for a round bore.
+    pub face_leak_area_m2: f64,
 }
 
 /// Geometry and gas of one ring pack (SI).
@@ -196,7 +202,7 @@ impl RingPack {
             flank_second * self.second_side_clearance_m.max(self.seated_gap_m),
             flank_second * self.seated_gap_m,
             self.oil_gap_m * c3,
-            PI * d * face_gap_m,
+            PI * d * face_gap_m + self.top.face_leak_area_m2,
         ];
         areas.map(|a| Orifice {
             area_m2: a,
@@ -272,6 +278,7 @@ pub(crate) mod tests {
                 wetted_flank_width_m: 0.875e-3,
                 elastic_pressure_pa: 2.2e5,
                 back_depth_m: 0.4e-3,
+                face_leak_area_m2: 0.0,
             },
             second_gap_m: 0.4e-3,
             second_side_clearance_m: 40e-6,

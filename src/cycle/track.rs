@@ -1,0 +1,151 @@
+//! One film track: the 1D film across the ring face at one place around the ring,
+//! with what its time march carries from step to step (the film, the stored mass
+//! of the last two steps for BDF2, the predictor's history).
+//!
+//! The axisymmetric (`1d`) cycle runs one track for the whole ring; the
+//! circumferential (`2d`) one runs a track per station ([`super::circumferential`]),
+//! each with the local clearance h_m + Delta_j in `state.h_m`.
+
+use super::predictor::Predictor;
+use crate::film::{FilmSolver, FilmState, StepConditions};
+use crate::lubricant::OilState;
+
+/// The film at one station and its history.
+#[derive(Debug, Clone)]
+pub struct Track {
+    /// The film solver (its workspace).
+    pub solver: FilmSolver,
+    /// The film: the warm start before a solve, the solution after.
+    pub state: FilmState,
+    /// The film before the prediction of the current step (kept while the ring
+    /// is collapsed).
+    pub film_before: FilmState,
+    /// Extrapolation of the film in time.
+    pub predictor: Predictor,
+    /// Stored mass M^(n-1) per node [kg/m^2].
+    pub mass_prev: Vec<f64>,
+    /// Stored mass M^(n-2) per node [kg/m^2].
+    pub mass_prev2: Vec<f64>,
+    /// History term M_hist of the current step [kg/m^2].
+    pub mass_hist: Vec<f64>,
+    /// Viscosity at the nodes of the last solve [Pa s].
+    pub eta_node: Vec<f64>,
+    mass_next: Vec<f64>,
+}
+
+/// What the step's film conditions have in common over the tracks.
+#[derive(Debug, Clone, Copy)]
+pub struct Common<'a> {
+    /// Oil at the contact temperature.
+    pub oil: &'a OilState,
+    /// Liner velocity in the ring frame [m/s].
+    pub u: f64,
+    /// Time-step coefficient of the storage term [s].
+    pub dt_eff: f64,
+    /// Pressure below the ring [Pa].
+    pub p_lower: f64,
+    /// Pressure above the ring [Pa].
+    pub p_upper: f64,
+    /// Cavitation pressure [Pa].
+    pub p_cav: f64,
+}
+
+impl<'a> Common<'a> {
+    /// The film conditions of a track whose history term is `mass_hist`.
+    pub fn with<'b>(&self, mass_hist: &'b [f64], theta_inlet: f64) -> StepConditions<'b>
+    where
+        'a: 'b,
+    {
+        StepConditions {
+            oil: self.oil,
+            u: self.u,
+            dt: self.dt_eff,
+            p_lower: self.p_lower,
+            p_upper: self.p_upper,
+            p_cav: self.p_cav,
+            theta_inlet,
+            mass_prev: mass_hist,
+        }
+    }
+}
+
+impl Track {
+    /// A track starting from the film `state`, its stored mass taken as the
+    /// history under the conditions `c`.
+    pub fn new(solver: FilmSolver, state: FilmState, c: &StepConditions) -> Self {
+        let n = solver.grid().len();
+        let mut mass = vec![0.0; n];
+        solver.stored_mass(c, &state, &mut mass);
+        Self {
+            solver,
+            film_before: state.clone(),
+            state,
+            predictor: Predictor::new(n),
+            mass_prev: mass.clone(),
+            mass_prev2: vec![0.0; n],
+            mass_hist: vec![0.0; n],
+            eta_node: vec![0.0; n],
+            mass_next: mass,
+        }
+    }
+
+    /// Fill the history term of a step of `dt` after one of `dt_before` [s]:
+    /// variable-step BDF2 when two past levels exist, else backward Euler.
+    /// Returns the time-step coefficient dt_eff [s]:
+    /// dM/dt ~ [(1+2w)/(1+w) M^n - (1+w) M^(n-1) + w^2/(1+w) M^(n-2)] / dt_n
+    ///       = (M^n - M_hist) / dt_eff,
+    /// M_hist = ((1+w)^2 M^(n-1) - w^2 M^(n-2)) / (1+2w), dt_eff = dt_n (1+w)/(1+2w),
+    /// w = dt_n / dt_(n-1); w = 1 gives the constant-step form.
+    pub fn history(&mut self, two_levels: bool, dt: f64, dt_before: f64) -> f64 {
+        if two_levels {
+            let w = dt / dt_before;
+            let den = 1.0 + 2.0 * w;
+            let (c1, c2) = ((1.0 + w) * (1.0 + w) / den, w * w / den);
+            for i in 0..self.mass_hist.len() {
+                self.mass_hist[i] = c1 * self.mass_prev[i] - c2 * self.mass_prev2[i];
+            }
+            dt * (1.0 + w) / den
+        } else {
+            self.mass_hist.copy_from_slice(&self.mass_prev);
+            dt
+        }
+    }
+
+    /// The inlet film fraction from the oil on the liner ahead of the ring
+    /// `oil_supply_m` (`None`: flooded), lagged one step: the inlet gap of the
+    /// previous step.
+    pub fn theta_inlet(&self, oil_supply_m: Option<f64>, u: f64, sigma: f64) -> f64 {
+        match oil_supply_m {
+            None => 1.0,
+            Some(h_oil) => {
+                let hs = &self.solver.grid().hs_node;
+                let hs_in = if u >= 0.0 { hs[0] } else { hs[hs.len() - 1] };
+                let h_in = crate::film::flow_factors::average_gap(self.state.h_m + hs_in, sigma).0;
+                (h_oil / h_in).min(1.0)
+            }
+        }
+    }
+
+    /// Take the film and its history from `other`, a track that was solved with
+    /// the same inputs (the same result, without solving again).
+    pub fn copy_from(&mut self, other: &Track) {
+        self.state.clone_from(&other.state);
+        self.predictor.clone_from(&other.predictor);
+        self.mass_prev.copy_from_slice(&other.mass_prev);
+        self.mass_prev2.copy_from_slice(&other.mass_prev2);
+        self.eta_node.copy_from_slice(&other.eta_node);
+    }
+
+    /// Keep the solved film as the history of the next step; returns the film's
+    /// mass balance residual (relative).
+    pub fn advance(&mut self, c: &Common, theta_inlet: f64, dt: f64) -> f64 {
+        self.predictor.record(&self.state, dt);
+        let cond = c.with(&self.mass_hist, theta_inlet);
+        let bal = self.solver.mass_balance(&cond, &self.state);
+        self.solver
+            .stored_mass(&cond, &self.state, &mut self.mass_next);
+        self.mass_prev2.copy_from_slice(&self.mass_prev);
+        self.mass_prev.copy_from_slice(&self.mass_next);
+        bal.relative_residual
+    }
+}
