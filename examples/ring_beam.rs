@@ -215,6 +215,7 @@ fn cycle_2d() {
     for (k, a) in [(2, 30.0), (3, 15.0)] {
         cases.push((11.5, format!(r#"[{{"order":{k},"amplitude_um":{a}}}]"#)));
     }
+    let mut plotted = Vec::new();
     for (t, orders) in cases {
         let r = run(&format!(
             r#"{{"design":{{"tension_n":{t}}},"operating":{{"bore_distortion":{orders}}},"solver":{{"fidelity":"2d"}}}}"#
@@ -230,5 +231,68 @@ fn cycle_2d() {
             r.summary.fmep_kpa,
             r.summary.min_film_um
         );
+        if orders.contains("amplitude_um\":8") && orders.contains("order\":4") {
+            plotted.push((t, c.theta_deg.clone(), c.snapshots.clone()));
+        }
     }
+    plot_2d(&plotted).expect("plot");
+}
+
+/// docs/img/ring_2d.svg: the film around the ring (h_m + Delta) of the light
+/// and the heavy ring in the order-4 bore of 8 um, at firing TDC (high back
+/// pressure) and at the BDC before compression (low).
+fn plot_2d(
+    runs: &[(f64, Vec<f64>, Vec<ringpack::report::SnapshotOut>)],
+) -> Result<(), Box<dyn std::error::Error>> {
+    let path = std::path::Path::new("docs/img/ring_2d.svg");
+    let root = SVGBackend::new(path, (800, 400)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let pick = |snaps: &[ringpack::report::SnapshotOut], deg: f64| {
+        snaps
+            .iter()
+            .find(|s| s.requested_deg == deg)
+            .map(|s| s.min_film_um.clone())
+            .unwrap_or_default()
+    };
+    let top = runs
+        .iter()
+        .flat_map(|(_, _, s)| s.iter().flat_map(|x| x.min_film_um.iter()))
+        .fold(0.0f64, |m, v| m.max(*v))
+        * 1.5;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(
+            "2d cycle: film around the ring, order-4 bore of 8 um (turnbull2021-si)",
+            ("sans-serif", 18),
+        )
+        .margin(10)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(0.0..360.0, 0.0..top.max(0.1))?;
+    chart
+        .configure_mesh()
+        .x_desc("angle from the ring's gap [deg]")
+        .y_desc("minimum film h_m + Delta [um]")
+        .light_line_style(WHITE)
+        .draw()?;
+    let mut k = 0;
+    for (t, theta, snaps) in runs {
+        for (deg, what) in [(0.0, "firing TDC"), (540.0, "BDC before compression")] {
+            let color = Palette99::pick(k).to_rgba();
+            k += 1;
+            let pts: Vec<(f64, f64)> = theta.iter().copied().zip(pick(snaps, deg)).collect();
+            chart
+                .draw_series(LineSeries::new(pts, color.stroke_width(2)))?
+                .label(format!("{t} N, {what}"))
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
+        }
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw()?;
+    root.present()?;
+    println!("\nwrote {}", path.display());
+    Ok(())
 }

@@ -407,8 +407,10 @@ pub fn solve_ring(
         } else {
             (b, gb) = (y, g);
         }
+        // The secant slope of the last two trials where it falls as it must,
+        // else the last step's.
         let s = match prev {
-            Some((yp, gp)) if (y - yp).abs() > 0.0 && (g - gp) < 0.0 => (g - gp) / (y - yp),
+            Some((yp, gp)) if (g - gp) / (y - yp) < 0.0 => (g - gp) / (y - yp),
             _ => *slope,
         };
         let mut next = y - g / s;
@@ -443,7 +445,6 @@ pub fn solve_ring(
             *slope = s;
         }
     }
-    let _ = trials;
     let converged = converged && ok;
     if !converged {
         // Not a solution: keep the warm starts (finite), as the 1D step does.
@@ -460,6 +461,30 @@ pub fn solve_ring(
         } else {
             f64::INFINITY
         },
+    }
+}
+
+/// `f` applied to every track that stands for itself (`rep[j] == j`), in
+/// parallel when there are enough of them, the results in index order (`None`
+/// for the tracks that copy another).
+pub fn map_distinct<T: Send>(
+    tracks: &mut [Track],
+    rep: &[usize],
+    f: impl Fn(usize, &mut Track) -> T + Sync + Send,
+) -> Vec<Option<T>> {
+    let distinct = rep.iter().enumerate().filter(|(j, r)| *j == **r).count();
+    if distinct >= PARALLEL_STATIONS {
+        tracks
+            .par_iter_mut()
+            .enumerate()
+            .map(|(j, t)| (rep[j] == j).then(|| f(j, t)))
+            .collect()
+    } else {
+        tracks
+            .iter_mut()
+            .enumerate()
+            .map(|(j, t)| (rep[j] == j).then(|| f(j, t)))
+            .collect()
     }
 }
 

@@ -561,15 +561,11 @@ pub fn run(case: &Case) -> CycleResult {
                         }
                     };
                     total_iterations += out.iterations;
-                    for (j, t) in tracks.iter_mut().enumerate() {
-                        if rep[j] != j {
-                            per_station[j] = per_station[rep[j]];
-                            continue;
-                        }
+                    let solved = circumferential::map_distinct(&mut tracks, &rep, |j, t| {
                         let c = common.with(&t.mass_hist, theta_inlets[j]);
                         t.eta_node
                             .copy_from_slice(t.solver.node_viscosity(&c, &t.state));
-                        per_station[j] = friction(
+                        friction(
                             t.solver.grid(),
                             &t.state,
                             &c,
@@ -578,7 +574,10 @@ pub fn run(case: &Case) -> CycleResult {
                             &gt_law,
                             case.surfaces.boundary_shear_coefficient,
                             Some(&t.eta_node),
-                        );
+                        )
+                    });
+                    for (j, f) in solved.into_iter().enumerate() {
+                        per_station[j] = f.unwrap_or(per_station[rep[j]]);
                     }
                     let fr = match &stations {
                         None => per_station[0],
@@ -630,16 +629,16 @@ pub fn run(case: &Case) -> CycleResult {
                 0.0
             } else {
                 have_two_levels = true;
-                let mut worst = 0.0f64;
+                let balances = circumferential::map_distinct(&mut tracks, &rep, |j, t| {
+                    t.advance(&common, theta_inlets[j], dt)
+                });
                 for j in 0..tracks.len() {
-                    if rep[j] == j {
-                        worst = worst.max(tracks[j].advance(&common, theta_inlets[j], dt));
-                    } else {
+                    if rep[j] != j {
                         let (src, dst) = tracks.split_at_mut(j);
                         dst[0].copy_from(&src[rep[j]]);
                     }
                 }
-                worst
+                balances.into_iter().flatten().fold(0.0, f64::max)
             };
             let h_min = tracks
                 .iter()
