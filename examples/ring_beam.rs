@@ -187,6 +187,26 @@ fn cycle_2d() {
         st.qp_iterations,
         t.elapsed().as_secs_f64() * 1e3
     );
+    // Why the cycle takes the ring as quasi-static: its lowest in-plane modes
+    // against the engine's time scales.
+    let beam = RingBeam::new(
+        case.circumferential.as_ref().unwrap().section,
+        Some(case.ring.end_gap_m),
+        st.beam_nodes,
+    )
+    .unwrap();
+    let f: Vec<String> = beam
+        .natural_frequencies(3)
+        .iter()
+        .map(|w| format!("{:.0}", w / (2.0 * PI)))
+        .collect();
+    println!(
+        "split ring (hot gap {:.3} mm), lowest in-plane modes: {} Hz; one crank revolution at {} rpm: {:.1} Hz",
+        case.ring.end_gap_m * 1e3,
+        f.join(", "),
+        case.speed_rpm,
+        case.speed_rpm / 60.0
+    );
     let run = |body: &str| {
         ringpack::report::evaluate(body, &|| 0.0).unwrap_or_else(|e| panic!("{body}: {e:?}"))
     };

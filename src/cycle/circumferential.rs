@@ -25,8 +25,12 @@
 //! stiffer than the ring (dW/dh ~ 1e8-1e9 N/m^2 at a micrometre against the
 //! order-k bending stiffness E I (k^2 - 1)^2 / R^4 ~ 1e6 N/m^2), so the ring
 //! conforms where the film carries it and lifts where the bore runs away from it.
-//! Quasi-static: the split ring's lowest in-plane frequency (several kHz on the
-//! presets) lies well above the back pressure's rise (a few hundred Hz). The
+//! Quasi-static: the ring held in its bore vibrates only where it has lifted,
+//! as an arc clamped at the contacts, f ~ 3.56 sqrt(E I / (rho A L^4)): 6.8 kHz
+//! for an arc of 52 mm (a light ring with three quarters of it lifted in an
+//! order-4 bore), well above the back pressure's rise (a few hundred Hz). (The
+//! free split ring's lowest modes, 196 and 426 Hz on the SI preset, are not
+//! those of a ring pressed into its bore.) The
 //! distortion is that of the bore at the ring's depth (each order's amplitude
 //! linear in depth from TDC to BDC) plus the bore's thermal growth there,
 //! alpha_l R_b (T_l(s) - mean T_l) (order 0: the mean is in the hot gap).
