@@ -157,6 +157,10 @@ pub struct Circumferential {
     pub liner_expansion_per_k: f64,
     /// Crank angles [deg] at which the circumferential film is reported.
     pub snapshot_crank_deg: Vec<f64>,
+    /// The stations and the ring's conformity table, built where the request is
+    /// resolved (so that a contact problem that cannot be solved is an input
+    /// error there, not a failure of the run); `None`: the cycle builds it.
+    pub table: Option<crate::cycle::circumferential::RingStations>,
 }
 
 /// One case: everything the cycle needs.

@@ -955,7 +955,7 @@ pub fn resolve(req: &EvalRequest) -> Result<Resolved, InputError> {
             end_gap_mm: gap_mm,
             crown_height_um: crown_um,
         },
-        case: Case {
+        case: with_conformity_table(Case {
             geometry,
             speed_rpm: speed,
             cylinder_pressure,
@@ -979,9 +979,32 @@ pub fn resolve(req: &EvalRequest) -> Result<Resolved, InputError> {
             solver,
             emissions,
             circumferential,
-        },
+        })?,
         include_traces: req.include_traces.unwrap_or(false),
     })
+}
+
+/// A `2d` case with its stations and the ring's conformity table (one contact
+/// problem per back pressure and depth); a problem that cannot be solved names
+/// the bore distortion.
+fn with_conformity_table(mut case: Case) -> Result<Case, InputError> {
+    if let Some(c) = &case.circumferential {
+        let table = crate::cycle::circumferential::RingStations::build(&case, c).map_err(|e| {
+            InputError::other(
+                "operating.bore_distortion",
+                None,
+                "a bore the ring's contact problem can be solved in",
+                format!(
+                    "operating.bore_distortion: the ring's contact with this bore could not \
+                     be solved ({e})"
+                ),
+            )
+        })?;
+        if let Some(c) = case.circumferential.as_mut() {
+            c.table = Some(table);
+        }
+    }
+    Ok(case)
 }
 
 /// The `2d` fidelity's case: film stations, the ring's section, the bore's
@@ -1121,6 +1144,7 @@ fn resolve_circumferential(
         distortion,
         liner_expansion_per_k: preset.pack.liner_expansion_per_k,
         snapshot_crank_deg: angles,
+        table: None,
     }))
 }
 

@@ -99,6 +99,17 @@ fn a_light_ring_loses_conformity_to_an_out_of_round_bore_and_leaks_more_as_it_gr
 #[test]
 fn the_2d_cycle_is_the_same_on_one_thread_and_on_two() {
     let case = resolve(&parse(&distorted(5.0, 8.0)).unwrap()).unwrap().case;
+    // The request's resolution solved the conformity table: 13 back pressures
+    // at 5 depths (the preset's liner is hotter at the top: the bore tapers).
+    let table = case
+        .circumferential
+        .as_ref()
+        .unwrap()
+        .table
+        .as_ref()
+        .unwrap();
+    assert_eq!(table.qp_solves, 65);
+    assert!(table.qp_violation < 1e-3, "{}", table.qp_violation);
     let on = |threads: usize| {
         rayon::ThreadPoolBuilder::new()
             .num_threads(threads)

@@ -73,7 +73,7 @@ const THERMAL_GROWTH_FLOOR_M: f64 = 1e-10;
 const MIN_BEAM_NODES: usize = 120;
 
 /// The ring's stations and its tabulated conformity to the bore.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct RingStations {
     /// Station angles from the gap [rad].
     pub theta_rad: Vec<f64>,

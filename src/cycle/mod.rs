@@ -314,10 +314,12 @@ pub fn run(case: &Case) -> CycleResult {
     let mut have_two_levels = false;
     // The film tracks: one for the axisymmetric ring, one per station around it in
     // `2d` (with the ring's conformity table).
-    let stations = case
-        .circumferential
-        .as_ref()
-        .map(|circ| RingStations::build(case, circ).expect("the stations of a validated case"));
+    let stations = case.circumferential.as_ref().map(|circ| match &circ.table {
+        Some(t) => t.clone(),
+        // A case assembled by hand, not by `request::resolve`: its conformity
+        // problems were never tried, and one that cannot be solved has no run.
+        None => RingStations::build(case, circ).expect("the ring's conformity to its bore"),
+    });
     let mut tracks: Vec<Track> = {
         let oil = case
             .lubricant
