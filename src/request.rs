@@ -989,6 +989,30 @@ pub fn resolve(req: &EvalRequest) -> Result<Resolved, InputError> {
 /// the bore distortion.
 fn with_conformity_table(mut case: Case) -> Result<Case, InputError> {
     if let Some(c) = &case.circumferential {
+        // The end gap follows the bore's thermal growth along the stroke: it must
+        // stay open where the liner is coldest.
+        let stroke = case.geometry.stroke_m();
+        let coldest = (0..=100)
+            .map(|i| {
+                case.liner_temperature
+                    .at(stroke * f64::from(i) / 100.0, stroke)
+            })
+            .fold(f64::INFINITY, f64::min);
+        let g = crate::cycle::circumferential::end_gap_at(&case, c, coldest);
+        if g <= 0.0 {
+            return Err(InputError::other(
+                "design.end_gap_mm",
+                None,
+                "a hot gap that stays open along the stroke",
+                format!(
+                    "design.end_gap_mm: with solver.fidelity = 2d the end gap follows the \
+                     bore's thermal growth, and where the liner is coldest ({} C) it closes \
+                     to {} mm: the ring butts there",
+                    fmt_num(coldest - 273.15),
+                    fmt_num(g * 1e3)
+                ),
+            ));
+        }
         let table = crate::cycle::circumferential::RingStations::build(&case, c).map_err(|e| {
             InputError::other(
                 "operating.bore_distortion",

@@ -169,4 +169,9 @@ fn bad_2d_inputs_name_the_field() {
         "solver.circumferential_nodes"
     );
     assert!(parse(r#"{"solver":{"fidelity":"3d"}}"#).is_err());
+    // A cold gap of 0.22 mm is 0.03 mm hot at the mean liner temperature (1d
+    // takes it), but the bore's taper closes it by 0.06 mm at BDC (2d refuses).
+    let gap = r#""design":{"end_gap_mm":0.22}"#;
+    assert!(resolve(&parse(&format!("{{{gap}}}")).unwrap()).is_ok());
+    assert_eq!(field(&format!("{{{gap},{two}}}")), "design.end_gap_mm");
 }

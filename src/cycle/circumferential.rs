@@ -49,7 +49,10 @@
 //!
 //! **Gas.** Where the ring does not conform, the gap around it,
 //! int Delta R dtheta, is a leakage path past the face
-//! ([`crate::gas::pack::TopRingGroove::face_leak_area_m2`]).
+//! ([`crate::gas::pack::TopRingGroove::face_leak_area_m2`]). The end gap follows
+//! the bore's thermal growth at the ring's depth ([`end_gap_at`]): wider where
+//! the liner is hotter than its mean (near TDC), narrower where colder (`1d`
+//! takes the gap at the mean liner temperature all along).
 
 use super::load_balance::StepOutcome;
 use super::track::{Common, Track};
@@ -283,6 +286,21 @@ impl RingStations {
             self.blend(at, |e| self.leak_area_m2[e]),
         )
     }
+}
+
+/// The top ring's hot end gap [m] with the ring at a place where the liner is at
+/// `liner_k` [K]: the bore's radius grows by alpha_l R_b (T_l - mean T_l) about
+/// the mean that set the hot gap, and the gap by 2 pi times that.
+pub fn end_gap_at(case: &Case, circ: &Circumferential, liner_k: f64) -> f64 {
+    let geo = &case.geometry;
+    let mean = case.liner_temperature.mean_k(geo.stroke_m());
+    case.ring.end_gap_m
+        + 2.0
+            * std::f64::consts::PI
+            * circ.liner_expansion_per_k
+            * 0.5
+            * geo.bore_m
+            * (liner_k - mean)
 }
 
 /// Smallest and largest common clearance h_m of the search, relative to sigma and

@@ -456,8 +456,9 @@ pub fn run(case: &Case) -> CycleResult {
                 coupling_iterations += 1;
                 let (pr, gas_out, gas_end) = match (&mut gas_model, gas_start) {
                     (Some((g, p_cc)), Some(start)) => {
-                        if let Some(st) = &stations {
+                        if let (Some(st), Some(circ)) = (&stations, &case.circumferential) {
                             g.set_face_leak_area(st.conformity(s, leak_back_pa).2);
+                            g.set_top_gap(circumferential::end_gap_at(case, circ, t_k));
                         }
                         let mut st = start;
                         let o = g.advance_warm(

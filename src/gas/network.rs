@@ -267,6 +267,13 @@ impl GasStep {
         self.pack.top.face_leak_area_m2 = area_m2;
     }
 
+    /// Set the top ring's hot end gap [m] (positive: checked where the case is
+    /// built), for a bore whose radius follows the liner temperature along the
+    /// stroke.
+    pub fn set_top_gap(&mut self, gap_m: f64) {
+        self.pack.top.hot_gap_m = gap_m;
+    }
+
     /// Advance `state` over one crank step.
     pub fn advance(&self, state: &mut GasState, input: &StepInput) -> StepOutput {
         self.advance_warm(state, input, &mut Trajectory::default())
