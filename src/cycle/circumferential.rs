@@ -69,6 +69,9 @@ const DEPTH_POINTS: usize = 5;
 /// The table's back pressures reach this multiple of the peak cylinder pressure
 /// (the pack is fed from the cylinder: its pressures stay below the peak).
 const BACK_PRESSURE_MARGIN: f64 = 1.2;
+/// Contact line load, relative to the pre-load q_0, above which a node counts
+/// as in contact (as `Conformity::contact_share` counts it).
+const CONTACT_FLOOR: f64 = 1e-6;
 /// Thermal growth of the bore radius below which the bore counts as round [m].
 const THERMAL_GROWTH_FLOOR_M: f64 = 1e-10;
 /// Beam nodes at least (the curved beam's finite differences converge at second
@@ -222,13 +225,29 @@ impl RingStations {
             for (pi, &p) in out.back_pa.clone().iter().enumerate() {
                 let c = conform(&beam, case.ring.tension_n, p, &orders)?;
                 let e = di * nb + pi;
+                // Where the bore pushes on the ring the gap is zero (the contact
+                // conditions); the interior point leaves ~1e-11 m there, its
+                // tolerance, which `qp_violation` reports. Taken as the zero it
+                // stands for, it lets the stations in contact share one film.
+                let q0 = case.ring.tension_n / circ.section.radius_m;
+                let gap: Vec<f64> = c
+                    .gap_m
+                    .iter()
+                    .zip(&c.contact_n_per_m)
+                    .map(|(g, f)| {
+                        if *f > CONTACT_FLOOR * q0 {
+                            0.0
+                        } else {
+                            g.max(0.0)
+                        }
+                    })
+                    .collect();
                 for j in 0..s {
-                    out.gap_m[e * s + j] = c.gap_m[j * per];
+                    out.gap_m[e * s + j] = gap[j * per];
                 }
                 out.max_gap_m[e] = c.max_gap_m;
                 out.contact_share[e] = c.contact_share;
-                out.leak_area_m2[e] = c
-                    .gap_m
+                out.leak_area_m2[e] = gap
                     .iter()
                     .zip(&beam.tributary_m)
                     .map(|(g, t)| g * t * r_face)
