@@ -336,7 +336,9 @@ components:
         within one cycle, a complete set of oil viscosity constants;
         `operating.bore_distortion`, `solver.circumferential_nodes` and
         `solver.film_2d_crank_deg` only with `solver.fidelity` = 2d, each
-        distortion order once, the 2d crank angles within one cycle), and a
+        distortion order once, at least 4 film stations per wavelength of the
+        highest order, the 2d crank angles within one cycle, a hot end gap that
+        stays open where the 2d bore's thermal taper narrows it), and a
         work estimate above the service's `--max-work`.
       properties:
         preset: {$ref: "#/components/schemas/PresetName"}
@@ -465,7 +467,7 @@ components:
         gas_model: {type: [string, "null"], enum: [coupled, uncoupled, null]}
         gas_substep_deg: {type: [number, "null"], minimum: 0.01, maximum: 2}
         fidelity: {type: [string, "null"], enum: ["1d", "2d", null], description: "1d (default): axisymmetric film; 2d: the film at stations around the ring, the ring bent into its bore"}
-        circumferential_nodes: {type: [integer, "null"], minimum: 8, maximum: 96, description: "2d only: film stations around the ring (default 24)"}
+        circumferential_nodes: {type: [integer, "null"], minimum: 8, maximum: 96, description: "2d only: film stations around the ring (default 24, or 4 per wavelength of the highest distortion order when that is more); at least 4 x that order"}
         film_2d_crank_deg:
           type: [array, "null"]
           minItems: 1

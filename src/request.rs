@@ -292,6 +292,8 @@ pub const DEFAULT_CIRCUMFERENTIAL_NODES: usize = 24;
 /// a four-stroke cycle adds the BDC before compression, where the back pressure
 /// is lowest and the ring least conforming.
 pub const DEFAULT_FILM_2D_CRANK_DEG: [f64; 4] = [0.0, 15.0, 90.0, 180.0];
+/// Film stations per wavelength of the highest bore distortion order, at least.
+pub const STATIONS_PER_WAVELENGTH: usize = 4;
 /// Largest number of bore distortion orders.
 pub const MAX_BORE_ORDERS: usize = 8;
 
@@ -437,6 +439,19 @@ pub struct Resolved {
 
 /// Resolve a parsed request against its preset, validate it and build the case.
 pub fn resolve(req: &EvalRequest) -> Result<Resolved, InputError> {
+    resolve_with(req, true)
+}
+
+/// As [`resolve`], every field checked, but the `2d` conformity table left for
+/// the cycle to build (it is 65 contact problems, ~0.1 s): for checking a request
+/// and estimating its work without running it. A request that passes here may
+/// still fail in [`resolve`] if the ring's contact with its bore cannot be
+/// solved.
+pub fn resolve_deferred(req: &EvalRequest) -> Result<Resolved, InputError> {
+    resolve_with(req, false)
+}
+
+fn resolve_with(req: &EvalRequest, build_table: bool) -> Result<Resolved, InputError> {
     let name = req.preset.as_deref().unwrap_or("turnbull2021-si");
     let preset = presets::find(name).ok_or_else(|| {
         InputError::other(
@@ -955,31 +970,34 @@ pub fn resolve(req: &EvalRequest) -> Result<Resolved, InputError> {
             end_gap_mm: gap_mm,
             crown_height_um: crown_um,
         },
-        case: with_conformity_table(Case {
-            geometry,
-            speed_rpm: speed,
-            cylinder_pressure,
-            liner_temperature,
-            lubricant,
-            profile,
-            ring,
-            surfaces,
-            gas: match gas_model {
-                GasModelInput::Coupled => GasRule::Coupled {
-                    pack,
-                    crankcase_pressure_pa: crankcase * 1e5,
+        case: with_conformity_table(
+            Case {
+                geometry,
+                speed_rpm: speed,
+                cylinder_pressure,
+                liner_temperature,
+                lubricant,
+                profile,
+                ring,
+                surfaces,
+                gas: match gas_model {
+                    GasModelInput::Coupled => GasRule::Coupled {
+                        pack,
+                        crankcase_pressure_pa: crankcase * 1e5,
+                    },
+                    GasModelInput::Uncoupled => GasRule::Uncoupled {
+                        below_fraction: fraction,
+                        crankcase_pressure_pa: crankcase * 1e5,
+                        below_trace,
+                    },
                 },
-                GasModelInput::Uncoupled => GasRule::Uncoupled {
-                    below_fraction: fraction,
-                    crankcase_pressure_pa: crankcase * 1e5,
-                    below_trace,
-                },
+                oil_supply_m,
+                solver,
+                emissions,
+                circumferential,
             },
-            oil_supply_m,
-            solver,
-            emissions,
-            circumferential,
-        })?,
+            build_table,
+        )?,
         include_traces: req.include_traces.unwrap_or(false),
     })
 }
@@ -987,15 +1005,17 @@ pub fn resolve(req: &EvalRequest) -> Result<Resolved, InputError> {
 /// A `2d` case with its stations and the ring's conformity table (one contact
 /// problem per back pressure and depth); a problem that cannot be solved names
 /// the bore distortion.
-fn with_conformity_table(mut case: Case) -> Result<Case, InputError> {
+fn with_conformity_table(mut case: Case, build_table: bool) -> Result<Case, InputError> {
     if let Some(c) = &case.circumferential {
         // The end gap follows the bore's thermal growth along the stroke: it must
-        // stay open where the liner is coldest.
+        // stay open at every depth the cycle puts the ring at (the crank grid's).
         let stroke = case.geometry.stroke_m();
-        let coldest = (0..=100)
-            .map(|i| {
+        let coldest = crate::cycle::time_grid(&case)
+            .crank_deg
+            .iter()
+            .map(|&a| {
                 case.liner_temperature
-                    .at(stroke * f64::from(i) / 100.0, stroke)
+                    .at(case.geometry.distance_from_tdc_m(a), stroke)
             })
             .fold(f64::INFINITY, f64::min);
         let g = crate::cycle::circumferential::end_gap_at(&case, c, coldest);
@@ -1012,6 +1032,9 @@ fn with_conformity_table(mut case: Case) -> Result<Case, InputError> {
                     fmt_num(g * 1e3)
                 ),
             ));
+        }
+        if !build_table {
+            return Ok(case);
         }
         let table = crate::cycle::circumferential::RingStations::build(&case, c).map_err(|e| {
             InputError::other(
@@ -1066,16 +1089,6 @@ fn resolve_circumferential(
         }
         return Ok(None);
     }
-    let stations = sv
-        .circumferential_nodes
-        .unwrap_or(DEFAULT_CIRCUMFERENTIAL_NODES);
-    check(
-        "solver.circumferential_nodes",
-        stations as f64,
-        8.0,
-        96.0,
-        "",
-    )?;
     let orders = op.bore_distortion.as_deref().unwrap_or(&[]);
     if orders.len() > MAX_BORE_ORDERS {
         return Err(InputError::other(
@@ -1128,6 +1141,23 @@ fn resolve_circumferential(
             phase_rad: phase.to_radians(),
         });
     }
+    // The stations sample the film around the ring: at least four per
+    // wavelength of the highest order (the default grows to that).
+    let k_max = distortion.iter().map(|d| d.order).max().unwrap_or(0) as usize;
+    let need = (STATIONS_PER_WAVELENGTH * k_max).max(8);
+    let stations = sv
+        .circumferential_nodes
+        .unwrap_or(DEFAULT_CIRCUMFERENTIAL_NODES.max(need));
+    check(
+        "solver.circumferential_nodes",
+        stations as f64,
+        need as f64,
+        96.0,
+        &format!(
+            "(at least {STATIONS_PER_WAVELENGTH} per wavelength of the highest bore \
+             distortion order, {k_max})"
+        ),
+    )?;
     let angles = sv.film_2d_crank_deg.clone().unwrap_or_else(|| {
         let mut a = DEFAULT_FILM_2D_CRANK_DEG.to_vec();
         if cycle_deg > 360.0 {

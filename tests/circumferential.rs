@@ -27,7 +27,7 @@ fn in_a_round_bore_2d_gives_the_1d_friction_and_film() {
     let film = rel(two.summary.min_film_m, one.summary.min_film_m);
     let blowby = rel(blowby_kg(&two), blowby_kg(&one));
     // The issue asks for 1 %; the two differ only by the load balance's
-    // tolerance (measured: 5e-7 in FMEP, 6e-8 in the minimum film).
+    // tolerance (measured: 2.7e-10 in FMEP, 5e-10 in the minimum film).
     assert!(
         fmep < 1e-4 && film < 1e-4 && blowby < 1e-4,
         "{fmep} {film} {blowby}"
@@ -174,4 +174,23 @@ fn bad_2d_inputs_name_the_field() {
     let gap = r#""design":{"end_gap_mm":0.22}"#;
     assert!(resolve(&parse(&format!("{{{gap}}}")).unwrap()).is_ok());
     assert_eq!(field(&format!("{{{gap},{two}}}")), "design.end_gap_mm");
+    // A liner with a cold band just below TDC: checked at the depths the crank
+    // grid puts the ring at, not only on a coarse sample of the stroke.
+    let dip = r#""operating":{"liner_temperature_c":{"position_mm":[0,0.3,0.4,0.5,79.5],"temperature":[135,135,10,135,95]}}"#;
+    assert!(resolve(&parse(&format!("{{{dip}}}")).unwrap()).is_ok());
+    assert_eq!(field(&format!("{{{dip},{two}}}")), "design.end_gap_mm");
+    // Four stations per wavelength of the highest order at least; the default
+    // grows to that.
+    let k12 = r#""operating":{"bore_distortion":[{"order":12,"amplitude_um":5}]}"#;
+    assert_eq!(
+        field(&format!(
+            r#"{{{k12},"solver":{{"fidelity":"2d","circumferential_nodes":24}}}}"#
+        )),
+        "solver.circumferential_nodes"
+    );
+    let r =
+        ringpack::request::resolve_deferred(&parse(&format!("{{{k12},{two}}}")).unwrap()).unwrap();
+    let c = r.case.circumferential.unwrap();
+    assert_eq!(c.stations, 48);
+    assert!(c.table.is_none());
 }

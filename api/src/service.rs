@@ -342,7 +342,7 @@ async fn batch(
     for (k, item) in items.iter().enumerate() {
         let text = item.to_string();
         let checked = ringpack::request::parse(&text).and_then(|q| {
-            let r = ringpack::request::resolve(&q)?;
+            let r = ringpack::request::resolve_deferred(&q)?;
             ringpack::report::check_work(&q, &r, st.max_work)?;
             total += ringpack::report::work_estimate(&q, &r);
             Ok(())

@@ -429,12 +429,13 @@ pub fn build(req: &OptimisationRequest) -> Result<(RingProblem, Vec<f64>), Input
             };
             e
         })?;
-        ringpack::request::resolve(&parsed)?;
+        ringpack::request::resolve_deferred(&parsed)?;
         bases.push(base);
         weights.push(w);
     }
     // The start design, resolved (every field) from the first point.
-    let start = ringpack::request::resolve(&ringpack::request::parse(&bases[0].to_string())?)?;
+    let start =
+        ringpack::request::resolve_deferred(&ringpack::request::parse(&bases[0].to_string())?)?;
     let start_design =
         serde_json::to_value(start.design).map_err(|e| bad("design", None, "", e.to_string()))?;
     let b_mm = start_design["axial_height_mm"].as_f64().unwrap_or(1.0);
@@ -470,7 +471,8 @@ pub fn build(req: &OptimisationRequest) -> Result<(RingProblem, Vec<f64>), Input
         for base in &bases {
             let mut r = base.clone();
             r["design"]["end_gap_mm"] = json!(5.0);
-            let res = ringpack::request::resolve(&ringpack::request::parse(&r.to_string())?)?;
+            let res =
+                ringpack::request::resolve_deferred(&ringpack::request::parse(&r.to_string())?)?;
             closure = closure.max(5.0 - res.case.ring.end_gap_m * 1e3);
         }
         let floor = closure + BUTTING_MARGIN_MM;

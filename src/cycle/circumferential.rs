@@ -114,7 +114,8 @@ struct At {
 }
 
 fn bracket(xs: &[f64], x: f64) -> (usize, usize, f64) {
-    if xs.len() == 1 || x <= xs[0] {
+    // (A NaN reads the first entry rather than index out of range.)
+    if xs.len() == 1 || x.is_nan() || x <= xs[0] {
         return (0, 0, 0.0);
     }
     let last = xs.len() - 1;
@@ -129,6 +130,9 @@ impl RingStations {
     /// Build the stations of `circ` for `case` and tabulate the ring's conformity.
     pub fn build(case: &Case, circ: &Circumferential) -> Result<Self, BeamError> {
         let s = circ.stations;
+        if s < 2 {
+            return Err(BeamError(format!("{s} stations: at least 2")));
+        }
         let per = MIN_BEAM_NODES.div_ceil(s - 1);
         let beam_nodes = per * (s - 1) + 1;
         let beam = RingBeam::new(circ.section, Some(case.ring.end_gap_m), beam_nodes)?;

@@ -236,13 +236,14 @@ pub fn work_estimate(case: &Case) -> f64 {
         GasRule::Coupled { .. } => 2.0 * case.geometry.strokes.cycle_deg() / set.gas_substep_deg,
         GasRule::Uncoupled { .. } => 0.0,
     };
-    // `2d`: every station's film, each step's load balance taking about four
-    // trials of a fixed-clearance solve (about one Newton iteration each against
-    // the joint Newton's three), so about 1.5 x the 1D film per station; and the
+    // `2d`: every station's film, each step's load balance taking 3.2 trials of
+    // a fixed-clearance solve (1.9 Newton iterations each against the joint
+    // Newton's 3.25), measured at 1.6 x the 1D film per station where no station
+    // shares another's film (docs/performance.md): counted as 2 x; and the
     // conformity table's QPs (65 of them, 81 ms in all on 139 beam nodes).
     let (film, table) = match &case.circumferential {
         None => (film, 0.0),
-        Some(c) => (film * 1.5 * c.stations as f64, 2.0e5),
+        Some(c) => (film * 2.0 * c.stations as f64, 2.0e5),
     };
     set.max_cycles as f64 * (film + gas) + table
 }
@@ -407,8 +408,13 @@ pub fn run(case: &Case) -> CycleResult {
     let mut gas_mass_balance_residual = 0.0;
     let mut friction_guess = 0.0;
     let mut gas_trajectory = Trajectory::default();
-    // The back pressure that set the face leak area of the last gas step.
+    // The back pressure that set the face leak area of the last gas step, and the
+    // scale of that area (the top ring's end gap orifice).
     let mut leak_back_pa = 0.0;
+    let end_gap_area = match &case.gas {
+        GasRule::Coupled { pack, .. } => pack.top.hot_gap_m * pack.land_clearance_m[0],
+        GasRule::Uncoupled { .. } => f64::INFINITY,
+    };
     while cycles < set.max_cycles.max(1) {
         if let (Some((g, _)), Some(st)) = (&gas_model, &gas_state) {
             gas_mass_at_cycle_start = st.stored_mass(g.pack());
@@ -500,14 +506,16 @@ pub fn run(case: &Case) -> CycleResult {
                 let detached = gas_end.is_some_and(|g| g.face_gap_m > 0.0);
                 // The leak area this pass's gas used came from the back pressure
                 // of the pass before: the coupling also waits for it to settle.
-                let leak_change = match &stations {
-                    Some(st) => {
+                // (Relative to the end gap's area, the leak path it adds to; only
+                // with the gas model, which is what uses it.)
+                let leak_change = match (&stations, &gas_end) {
+                    (Some(st), Some(_)) => {
                         let used = st.conformity(s, leak_back_pa).2;
                         let now = st.conformity(s, pr.back_pa).2;
                         leak_back_pa = pr.back_pa;
-                        (now - used).abs() / now.max(used).max(1e-300)
+                        (now - used).abs() / now.max(used).max(end_gap_area)
                     }
-                    None => 0.0,
+                    _ => 0.0,
                 };
                 // A later pass whose gas gives the film the pressures it was just
                 // solved with (to COUPLING_PRESSURE_TOLERANCE of its load): the film
@@ -599,7 +607,10 @@ pub fn run(case: &Case) -> CycleResult {
                 } else {
                     change / f_new.abs().max(COUPLING_FRICTION_FLOOR_N_PER_M)
                 };
-                coupling_residual = coupling_residual.max(leak_change);
+                if leak_change > coupling_residual {
+                    // (A comparison, not f64::max: a NaN residual stays NaN.)
+                    coupling_residual = leak_change;
+                }
                 let done = (independent && leak_change <= COUPLING_TOLERANCE)
                     || coupling_residual <= COUPLING_TOLERANCE
                     || coupling_iterations >= COUPLING_MAX_ITERATIONS;
