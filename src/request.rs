@@ -1009,16 +1009,7 @@ fn with_conformity_table(mut case: Case, build_table: bool) -> Result<Case, Inpu
     if let Some(c) = &case.circumferential {
         // The end gap follows the bore's thermal growth along the stroke: it must
         // stay open at every depth the cycle puts the ring at (the crank grid's).
-        let stroke = case.geometry.stroke_m();
-        let coldest = crate::cycle::time_grid(&case)
-            .crank_deg
-            .iter()
-            .map(|&a| {
-                case.liner_temperature
-                    .at(case.geometry.distance_from_tdc_m(a), stroke)
-            })
-            .fold(f64::INFINITY, f64::min);
-        let g = crate::cycle::circumferential::end_gap_at(&case, c, coldest);
+        let (g, coldest) = crate::cycle::circumferential::narrowest_end_gap(&case);
         if g <= 0.0 {
             return Err(InputError::other(
                 "design.end_gap_mm",

@@ -194,3 +194,21 @@ fn bad_2d_inputs_name_the_field() {
     assert_eq!(c.stations, 48);
     assert!(c.table.is_none());
 }
+
+#[test]
+fn the_2d_end_gap_is_narrowest_where_the_bore_is_coldest() {
+    use ringpack::cycle::circumferential::narrowest_end_gap;
+    let one = resolve(&parse("{}").unwrap()).unwrap().case;
+    let two =
+        ringpack::request::resolve_deferred(&parse(r#"{"solver":{"fidelity":"2d"}}"#).unwrap())
+            .unwrap()
+            .case;
+    // The SI preset's liner: 135 C at the top, 95 C at the bottom, so the bore's
+    // radius is 9.8 um below its mean at BDC and the gap 2 pi times that narrower.
+    let (g1, _) = narrowest_end_gap(&one);
+    let (g2, t2) = narrowest_end_gap(&two);
+    assert_eq!(g1, one.ring.end_gap_m);
+    let expected = 2.0 * std::f64::consts::PI * 11e-6 * 0.5 * 89.04e-3 * 20.0;
+    assert!(((g1 - g2) / expected - 1.0).abs() < 1e-3, "{g1} {g2}");
+    assert!((t2 - 273.15 - 95.0).abs() < 1e-9);
+}

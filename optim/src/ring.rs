@@ -473,7 +473,9 @@ pub fn build(req: &OptimisationRequest) -> Result<(RingProblem, Vec<f64>), Input
             r["design"]["end_gap_mm"] = json!(5.0);
             let res =
                 ringpack::request::resolve_deferred(&ringpack::request::parse(&r.to_string())?)?;
-            closure = closure.max(5.0 - res.case.ring.end_gap_m * 1e3);
+            // (Where the gap is narrowest: in `2d` it follows the bore's taper.)
+            let narrowest = ringpack::cycle::circumferential::narrowest_end_gap(&res.case).0;
+            closure = closure.max(5.0 - narrowest * 1e3);
         }
         let floor = closure + BUTTING_MARGIN_MM;
         if floor >= upper[i] {

@@ -326,6 +326,27 @@ pub fn end_gap_at(case: &Case, circ: &Circumferential, liner_k: f64) -> f64 {
             * (liner_k - mean)
 }
 
+/// The top ring's hot end gap where it is narrowest over the cycle, and the
+/// liner temperature there [m, K]: at the mean liner temperature for `1d`, at
+/// each depth the crank grid puts the ring at for `2d` ([`end_gap_at`]).
+pub fn narrowest_end_gap(case: &Case) -> (f64, f64) {
+    let geo = &case.geometry;
+    let stroke = geo.stroke_m();
+    match &case.circumferential {
+        None => (case.ring.end_gap_m, case.liner_temperature.mean_k(stroke)),
+        Some(circ) => super::time_grid(case)
+            .crank_deg
+            .iter()
+            .map(|&a| {
+                let t = case
+                    .liner_temperature
+                    .at(geo.distance_from_tdc_m(a), stroke);
+                (end_gap_at(case, circ, t), t)
+            })
+            .fold((f64::INFINITY, 0.0), |b, g| if g.0 < b.0 { g } else { b }),
+    }
+}
+
 /// Smallest and largest common clearance h_m of the search, relative to sigma and
 /// absolute [m] (as the 1D load balance).
 const H_MIN_OVER_SIGMA: f64 = 1e-3;
