@@ -109,60 +109,29 @@ fn conformability(s: RingSection) -> Result<(), Box<dyn std::error::Error>> {
         }
     }
     // The plot: the gap around the ring, order 4, 5 um, at each tension.
-    let path = std::path::Path::new("docs/img/conformability.svg");
-    let root = SVGBackend::new(path, (800, 400)).into_drawing_area();
-    root.fill(&WHITE)?;
     let o = BoreOrder {
         order: 4,
         amplitude_m: 5e-6,
         phase_rad: 0.0,
     };
-    let runs: Vec<(f64, Vec<f64>)> = [4.0, 11.5, 25.0]
-        .iter()
-        .map(|&t| Ok((t, conform(&beam, t, 0.0, &[o])?.gap_m)))
-        .collect::<Result<_, ringpack::ring::beam::BeamError>>()?;
-    let top = runs
-        .iter()
-        .flat_map(|(_, g)| g.iter())
-        .fold(0.0f64, |m, g| m.max(*g))
-        * 1e6
-        * 1.1;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(
-            "Ring-bore gap, split ring in a bore of 4th order, 5 um (no gas)",
-            ("sans-serif", 18),
-        )
-        .margin(10)
-        .x_label_area_size(40)
-        .y_label_area_size(60)
-        .build_cartesian_2d(0.0..360.0, 0.0..top.max(0.1))?;
-    chart
-        .configure_mesh()
-        .x_desc("angle from the ring's gap [deg]")
-        .y_desc("gap [um]")
-        .light_line_style(WHITE)
-        .draw()?;
-    for (k, (t, g)) in runs.iter().enumerate() {
-        let color = Palette99::pick(k).to_rgba();
-        let pts: Vec<(f64, f64)> = beam
+    let mut series = Vec::new();
+    for t in [4.0, 11.5, 25.0] {
+        let g = conform(&beam, t, 0.0, &[o])?.gap_m;
+        let pts = beam
             .theta
             .iter()
-            .zip(g)
+            .zip(&g)
             .map(|(th, g)| (th.to_degrees(), g * 1e6))
             .collect();
-        chart
-            .draw_series(LineSeries::new(pts, color.stroke_width(2)))?
-            .label(format!("tension {t} N"))
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
+        series.push((format!("tension {t} N"), pts));
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .draw()?;
-    root.present()?;
-    println!("\nwrote {}", path.display());
-    Ok(())
+    plot_around_ring(
+        "docs/img/conformability.svg",
+        "Ring-bore gap, split ring in a bore of 4th order, 5 um (no gas)",
+        "gap [um]",
+        1.1,
+        &series,
+    )
 }
 
 /// The `2d` cycle of turnbull2021-si: against `1d` in a round bore (liner at
@@ -264,26 +233,48 @@ fn cycle_2d() {
 fn plot_2d(
     runs: &[(f64, Vec<f64>, Vec<ringpack::report::SnapshotOut>)],
 ) -> Result<(), Box<dyn std::error::Error>> {
-    let path = std::path::Path::new("docs/img/ring_2d.svg");
+    let mut series = Vec::new();
+    for (t, theta, snaps) in runs {
+        for (deg, what) in [(0.0, "firing TDC"), (540.0, "BDC before compression")] {
+            let film = snaps
+                .iter()
+                .find(|s| s.requested_deg == deg)
+                .map(|s| s.min_film_um.clone())
+                .unwrap_or_default();
+            series.push((
+                format!("{t} N, {what}"),
+                theta.iter().copied().zip(film).collect(),
+            ));
+        }
+    }
+    plot_around_ring(
+        "docs/img/ring_2d.svg",
+        "2d cycle: film around the ring, order-4 bore of 8 um (turnbull2021-si)",
+        "minimum film h_m + Delta [um]",
+        1.5,
+        &series,
+    )
+}
+
+/// A line plot against the angle from the ring's gap, one named series each,
+/// the y axis up to `headroom` times the largest value, to `path` (SVG).
+fn plot_around_ring(
+    path: &str,
+    caption: &str,
+    y_desc: &str,
+    headroom: f64,
+    series: &[(String, Vec<(f64, f64)>)],
+) -> Result<(), Box<dyn std::error::Error>> {
+    let path = std::path::Path::new(path);
     let root = SVGBackend::new(path, (800, 400)).into_drawing_area();
     root.fill(&WHITE)?;
-    let pick = |snaps: &[ringpack::report::SnapshotOut], deg: f64| {
-        snaps
-            .iter()
-            .find(|s| s.requested_deg == deg)
-            .map(|s| s.min_film_um.clone())
-            .unwrap_or_default()
-    };
-    let top = runs
+    let top = series
         .iter()
-        .flat_map(|(_, _, s)| s.iter().flat_map(|x| x.min_film_um.iter()))
-        .fold(0.0f64, |m, v| m.max(*v))
-        * 1.5;
+        .flat_map(|(_, p)| p.iter().map(|q| q.1))
+        .fold(0.0f64, f64::max)
+        * headroom;
     let mut chart = ChartBuilder::on(&root)
-        .caption(
-            "2d cycle: film around the ring, order-4 bore of 8 um (turnbull2021-si)",
-            ("sans-serif", 18),
-        )
+        .caption(caption, ("sans-serif", 18))
         .margin(10)
         .x_label_area_size(40)
         .y_label_area_size(60)
@@ -291,20 +282,15 @@ fn plot_2d(
     chart
         .configure_mesh()
         .x_desc("angle from the ring's gap [deg]")
-        .y_desc("minimum film h_m + Delta [um]")
+        .y_desc(y_desc)
         .light_line_style(WHITE)
         .draw()?;
-    let mut k = 0;
-    for (t, theta, snaps) in runs {
-        for (deg, what) in [(0.0, "firing TDC"), (540.0, "BDC before compression")] {
-            let color = Palette99::pick(k).to_rgba();
-            k += 1;
-            let pts: Vec<(f64, f64)> = theta.iter().copied().zip(pick(snaps, deg)).collect();
-            chart
-                .draw_series(LineSeries::new(pts, color.stroke_width(2)))?
-                .label(format!("{t} N, {what}"))
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
-        }
+    for (k, (label, pts)) in series.iter().enumerate() {
+        let color = Palette99::pick(k).to_rgba();
+        chart
+            .draw_series(LineSeries::new(pts.clone(), color.stroke_width(2)))?
+            .label(label.as_str())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
     }
     chart
         .configure_series_labels()

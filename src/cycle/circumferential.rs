@@ -313,10 +313,11 @@ impl RingStations {
 
 /// The top ring's hot end gap [m] with the ring at a place where the liner is at
 /// `liner_k` [K]: the bore's radius grows by alpha_l R_b (T_l - mean T_l) about
-/// the mean that set the hot gap, and the gap by 2 pi times that.
-pub fn end_gap_at(case: &Case, circ: &Circumferential, liner_k: f64) -> f64 {
+/// the mean `mean_liner_k` [K] that set the hot gap, and the gap by 2 pi times
+/// that.
+pub fn end_gap_at(case: &Case, circ: &Circumferential, liner_k: f64, mean_liner_k: f64) -> f64 {
     let geo = &case.geometry;
-    let mean = case.liner_temperature.mean_k(geo.stroke_m());
+    let mean = mean_liner_k;
     case.ring.end_gap_m
         + 2.0
             * std::f64::consts::PI
@@ -332,8 +333,9 @@ pub fn end_gap_at(case: &Case, circ: &Circumferential, liner_k: f64) -> f64 {
 pub fn narrowest_end_gap(case: &Case) -> (f64, f64) {
     let geo = &case.geometry;
     let stroke = geo.stroke_m();
+    let mean = case.liner_temperature.mean_k(stroke);
     match &case.circumferential {
-        None => (case.ring.end_gap_m, case.liner_temperature.mean_k(stroke)),
+        None => (case.ring.end_gap_m, mean),
         Some(circ) => super::time_grid(case)
             .crank_deg
             .iter()
@@ -341,7 +343,7 @@ pub fn narrowest_end_gap(case: &Case) -> (f64, f64) {
                 let t = case
                     .liner_temperature
                     .at(geo.distance_from_tdc_m(a), stroke);
-                (end_gap_at(case, circ, t), t)
+                (end_gap_at(case, circ, t, mean), t)
             })
             .fold((f64::INFINITY, 0.0), |b, g| if g.0 < b.0 { g } else { b }),
     }
@@ -401,7 +403,6 @@ pub fn solve_ring(
         });
         rep.push(same.unwrap_or(j));
     }
-    let distinct = rep.iter().enumerate().filter(|(j, r)| *j == **r).count();
     let solve_one = |j: usize, t: &mut Track, h: f64| -> (f64, bool, usize) {
         t.state.h_m = h + delta[j];
         let c = common.with(&t.mass_hist, theta_inlet[j]);
@@ -419,29 +420,12 @@ pub fn solve_ring(
     let rep = &*rep;
     let mut eval = |y: f64, tracks: &mut [Track]| -> (f64, bool) {
         let h = y.exp();
-        let mut per = vec![(0.0, true, 0usize); tracks.len()];
-        if distinct >= PARALLEL_STATIONS {
-            let solved: Vec<(usize, (f64, bool, usize))> = tracks
-                .par_iter_mut()
-                .enumerate()
-                .filter(|(j, _)| rep[*j] == *j)
-                .map(|(j, t)| (j, solve_one(j, t, h)))
-                .collect();
-            for (j, v) in solved {
-                per[j] = v;
-            }
-        } else {
-            for (j, t) in tracks.iter_mut().enumerate() {
-                if rep[j] == j {
-                    per[j] = solve_one(j, t, h);
-                }
-            }
-        }
+        let solved = map_distinct(tracks, rep, |j, t| solve_one(j, t, h));
         let mut carried = 0.0;
         let mut ok = true;
         for j in 0..tracks.len() {
             let r = rep[j];
-            let (w, c, it) = per[r];
+            let (w, c, it) = solved[r].expect("a station copies one that was solved");
             if r != j {
                 let (src, dst) = tracks.split_at_mut(j);
                 dst[0].state.clone_from(&src[r].state);

@@ -411,6 +411,8 @@ pub fn run(case: &Case) -> CycleResult {
     // The back pressure that set the face leak area of the last gas step, and the
     // scale of that area (the top ring's end gap orifice).
     let mut leak_back_pa = 0.0;
+    // The mean liner temperature, about which the `2d` bore grows.
+    let liner_mean_k = case.liner_temperature.mean_k(stroke);
     let end_gap_area = match &case.gas {
         GasRule::Coupled { pack, .. } => pack.top.hot_gap_m * pack.land_clearance_m[0],
         GasRule::Uncoupled { .. } => f64::INFINITY,
@@ -445,6 +447,15 @@ pub fn run(case: &Case) -> CycleResult {
                 t.predictor
                     .predict(&mut t.state, dt, set.cavitation_pressure_pa);
             }
+            // The film conditions the tracks share, at the pressures of a pass.
+            let common_at = |pr: &gas_rule::RingPressures| Common {
+                oil: &oil,
+                u,
+                dt_eff,
+                p_lower: pr.below_pa,
+                p_upper: pr.above_pa,
+                p_cav: set.cavitation_pressure_pa,
+            };
             // Film and gas together: the gas step (from the previous node's state)
             // gives the pressures around the ring for the film; the film's friction
             // moves the ring in its groove, which changes the gas flow areas. Repeat
@@ -464,7 +475,12 @@ pub fn run(case: &Case) -> CycleResult {
                     (Some((g, p_cc)), Some(start)) => {
                         if let (Some(st), Some(circ)) = (&stations, &case.circumferential) {
                             g.set_face_leak_area(st.conformity(s, leak_back_pa).2);
-                            g.set_top_gap(circumferential::end_gap_at(case, circ, t_k));
+                            g.set_top_gap(circumferential::end_gap_at(
+                                case,
+                                circ,
+                                t_k,
+                                liner_mean_k,
+                            ));
                         }
                         let mut st = start;
                         let o = g.advance_warm(
@@ -495,14 +511,7 @@ pub fn run(case: &Case) -> CycleResult {
                         None,
                     ),
                 };
-                let common = Common {
-                    oil: &oil,
-                    u,
-                    dt_eff,
-                    p_lower: pr.below_pa,
-                    p_upper: pr.above_pa,
-                    p_cav: set.cavitation_pressure_pa,
-                };
+                let common = common_at(&pr);
                 let detached = gas_end.is_some_and(|g| g.face_gap_m > 0.0);
                 // The leak area this pass's gas used came from the back pressure
                 // of the pass before: the coupling also waits for it to settle.
@@ -624,14 +633,7 @@ pub fn run(case: &Case) -> CycleResult {
                 gas_state = Some(st);
             }
             let face_gap = gas_end.map_or(0.0, |g| g.face_gap_m);
-            let common = Common {
-                oil: &oil,
-                u,
-                dt_eff,
-                p_lower: pr.below_pa,
-                p_upper: pr.above_pa,
-                p_cav: set.cavitation_pressure_pa,
-            };
+            let common = common_at(&pr);
             let mass_balance_residual = if face_gap > 0.0 {
                 // Collapsed: the film was not solved. The next attached step starts
                 // from the last film, backward Euler from its stored mass, and the
