@@ -7,7 +7,7 @@
 use crate::contact::AsperityModel;
 use crate::emissions::shayler::Mixture;
 use crate::engine::{Geometry, LinerTemperature, PressureTrace};
-use crate::film::Cavitation;
+use crate::film::{Cavitation, CavityVenting};
 use crate::lubricant::Lubricant;
 use crate::ring::{BarrelProfile, RingElastic};
 
@@ -88,9 +88,13 @@ pub struct SolverSettings {
     pub cavitation: Cavitation,
     /// Greenwood-Tripp integrals: exact or the seeds' fits.
     pub asperity_model: AsperityModel,
-    /// Cavitation pressure [Pa, absolute] (seed 003: the cavitated film is at
-    /// atmospheric pressure).
+    /// Release pressure of a closed cavity [Pa, absolute] (seed 003: the cavitated
+    /// film is at atmospheric pressure); with [`CavityVenting::Fixed`] the
+    /// pressure of every cavity.
     pub cavitation_pressure_pa: f64,
+    /// Gas-aware cavities (default) or a fixed cavitation pressure (the explicit
+    /// override `solver.cavitation_pressure_kpa`).
+    pub cavity_venting: CavityVenting,
     /// Cycles allowed to reach a periodic solution.
     pub max_cycles: usize,
     /// Relative change of the film trace and of FMEP between two cycles below which
@@ -192,4 +196,17 @@ pub struct Case {
     pub solver: SolverSettings,
     /// Emissions (spark ignition only).
     pub emissions: Option<EmissionsCase>,
+    /// A deactivated cylinder whose charge is what the ring pack leaves it
+    /// ([`crate::gas::trapped`]): `cylinder_pressure` is its gas spring, which the
+    /// cycle settles again with the ring's friction (see [`crate::cycle::run`]).
+    pub trapped_charge: Option<TrappedCharge>,
+}
+
+/// The gas spring of a deactivated cylinder.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrappedCharge {
+    /// Polytropic index of the charge [-].
+    pub index: f64,
+    /// Its BDC pressure [Pa], found with the ring's friction taken as zero.
+    pub bdc_pressure_pa: f64,
 }

@@ -284,10 +284,26 @@ pub const MARINE_SAE50_OIL: OilProperties = OilProperties {
     eyring_stress_mpa: Some(2.0),
 };
 
-/// Vogel constants of the named oils (seed 001 Table 4), A in mPa s.
+/// Seed 001 Table 4's Vogel constants of SAE 10W40 (A in mPa s, B and C in deg
+/// C): 69.7 / 8.40 / 2.94 mPa s at 40 / 100 / 160 C, 1 % / 32 % / 35 % below the
+/// same seed's Table 3 (70.435 / 12.286 / 4.520). Not the named oil (see
+/// [`SAE10W40_TABLE3_VOGEL`]); reachable as an explicit oil object
+/// `{"vogel_a_mpa_s":0.132,"vogel_b_c":737.81,"vogel_c_c":77.7}`.
+pub const SAE10W40_TABLE4_VOGEL: (f64, f64, f64) = (0.132, 737.810, 77.700);
+
+/// SAE 10W40's Vogel constants fitted to seed 001 Table 3 (the three points
+/// 40 / 100 / 160 C, met exactly): A = 0.114051 mPa s, B = 1033.198 C,
+/// C = 120.789 C. Table 3 and Table 4 disagree for this oil only (for SAE 20W40
+/// Table 4 reproduces Table 3 to 0.01 %), and Table 3 is the one the seed's
+/// results can be checked against: with Table 4 the 10W40 would be 32-35 %
+/// thinner at running temperatures than the seed says it is (docs/validation.md).
+pub const SAE10W40_TABLE3_VOGEL: (f64, f64, f64) = (0.114_051, 1033.198, 120.789);
+
+/// Vogel constants of the named oils, A in mPa s: SAE 20W40 from seed 001 Table
+/// 4, SAE 10W40 fitted to seed 001 Table 3 ([`SAE10W40_TABLE3_VOGEL`]).
 pub fn named_oil(name: &str) -> Option<OilProperties> {
     let (a, b, c) = match name {
-        "sae10w40" => (0.132, 737.810, 77.700),
+        "sae10w40" => SAE10W40_TABLE3_VOGEL,
         "sae20w40" => (0.093, 1146.250, 124.700),
         _ => return None,
     };
@@ -598,5 +614,44 @@ pub fn wolff_marine_2s() -> Preset {
             "Oil: an SAE 50 class cylinder oil (200 mPa s at 40 C, 18 mPa s at 100 C); the seed gives no oil data.",
             "Liner temperature: linear 200 C (TDC) to 100 C (BDC) assumed.",
         ],
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A exp(B / (T + C)) [mPa s] of a named oil at `t_c` [deg C].
+    fn vogel_mpa_s(name: &str, t_c: f64) -> f64 {
+        let o = named_oil(name).expect("a named oil");
+        let (a, b, c) = (
+            o.vogel_a_mpa_s.unwrap(),
+            o.vogel_b_c.unwrap(),
+            o.vogel_c_c.unwrap(),
+        );
+        a * (b / (t_c + c)).exp()
+    }
+
+    #[test]
+    fn named_oils_reproduce_seed_001_table_3() {
+        // Seed 001 Table 3 [mPa s] at 40, 100 and 160 C.
+        let table3 = [
+            ("sae10w40", [70.435, 12.286, 4.520]),
+            ("sae20w40", [97.951, 15.273, 5.212]),
+        ];
+        for (name, eta) in table3 {
+            for (t, e) in [40.0, 100.0, 160.0].into_iter().zip(eta) {
+                let v = vogel_mpa_s(name, t);
+                assert!(
+                    (v / e - 1.0).abs() < 1e-3,
+                    "{name} at {t} C: {v} against {e}"
+                );
+            }
+        }
+        // Table 4's 10W40 constants are what Table 3 is not: 32-35 % thinner hot.
+        let (a, b, c) = SAE10W40_TABLE4_VOGEL;
+        let t4 = |t: f64| a * (b / (t + c)).exp();
+        assert!((t4(100.0) / 12.286 - 1.0) < -0.3);
+        assert!((t4(160.0) / 4.520 - 1.0) < -0.3);
     }
 }

@@ -164,6 +164,19 @@ pub struct DiagnosticsOut {
     /// change, or, where the film was not solved again, the relative change of the
     /// pressures it sees.
     pub max_coupling_residual: f64,
+    /// 1: periodic; m > 1: an orbit of m cycles (the figures are of its last
+    /// cycle); 0: neither within `solver.max_cycles`.
+    pub orbit_cycles: usize,
+    /// Steps whose friction aided the ring's motion instead of resisting it.
+    pub friction_aiding_steps: usize,
+    /// Friction work done with the motion at those steps, over the cycle's [-].
+    pub friction_aiding_work_share: f64,
+    /// Friction work at failed or fallback steps, over the cycle's [-].
+    pub failed_work_share: f64,
+    /// The figures can be used as values: no failed step (film, gas or any
+    /// cylinder mode of an engine), friction that never aids the motion, a
+    /// periodic cycle or a reported orbit.
+    pub valid: bool,
 }
 
 /// The response.
@@ -323,6 +336,8 @@ pub struct ModeOut {
     pub summary: SummaryOut,
     /// Its run converged.
     pub converged: bool,
+    /// Its figures can be used as values (see [`DiagnosticsOut::valid`]).
+    pub valid: bool,
 }
 
 /// Build the response of a run.
@@ -417,6 +432,11 @@ pub fn response(r: &Resolved, out: &CycleResult, wall_ms: f64) -> EvalResponse {
             gas_failed_steps: d.gas_failed_steps,
             max_coupling_iterations: d.max_coupling_iterations,
             max_coupling_residual: d.max_coupling_residual,
+            orbit_cycles: d.orbit_cycles,
+            friction_aiding_steps: d.friction_aiding_steps,
+            friction_aiding_work_share: d.friction_aiding_work_share,
+            failed_work_share: d.failed_work_share,
+            valid: d.valid,
         },
         engine: None,
         circumferential: out
@@ -486,7 +506,11 @@ pub fn evaluate_within(
     let out = crate::cycle::run(&r.case);
     let mut resp = response(&r, &out, clock() - t0);
     if req.operating.as_ref().is_some_and(|o| o.engine.is_some()) {
-        resp.engine = Some(evaluate_engine(&req, &r, &resp)?);
+        let engine = evaluate_engine(&req, &r, &resp)?;
+        // The engine's figures are only as good as its worst mode.
+        resp.diagnostics.valid &= engine.modes.iter().all(|m| m.valid);
+        resp.diagnostics.converged &= engine.modes.iter().all(|m| m.converged);
+        resp.engine = Some(engine);
         resp.diagnostics.wall_ms = clock() - t0;
     }
     Ok(resp)
@@ -520,20 +544,23 @@ fn evaluate_engine(
     let cylinders = e.cylinders.or(preset.cda.map(|c| c.cylinders)).unwrap_or(1);
     let deactivated = e.deactivated.unwrap_or(0);
     // Run one mode (or reuse the request's own).
-    let run_mode = |m: M| -> Result<(Resolved, SummaryOut, bool), crate::request::InputError> {
-        let mut q = req.clone();
-        let mut o = op.clone();
-        o.cylinder_mode = Some(m);
-        q.operating = Some(o);
-        q.include_traces = Some(false);
-        let rr = crate::request::resolve(&q)?;
-        if m == own {
-            return Ok((rr, first.summary, first.diagnostics.converged));
-        }
-        let out = crate::cycle::run(&rr.case);
-        let resp = response(&rr, &out, 0.0);
-        Ok((rr, resp.summary, resp.diagnostics.converged))
-    };
+    let run_mode =
+        |m: M| -> Result<(Resolved, SummaryOut, (bool, bool)), crate::request::InputError> {
+            let mut q = req.clone();
+            let mut o = op.clone();
+            o.cylinder_mode = Some(m);
+            q.operating = Some(o);
+            q.include_traces = Some(false);
+            let rr = crate::request::resolve(&q)?;
+            if m == own {
+                let d = &first.diagnostics;
+                return Ok((rr, first.summary, (d.converged, d.valid)));
+            }
+            let out = crate::cycle::run(&rr.case);
+            let resp = response(&rr, &out, 0.0);
+            let d = &resp.diagnostics;
+            Ok((rr, resp.summary, (d.converged, d.valid)))
+        };
     let loss = |s: &SummaryOut| s.total_loss_power_w.unwrap_or(s.friction_power_w);
     let leak = |s: &SummaryOut| s.gas_leakage_power_w.unwrap_or(0.0);
     let cycles_per_h = r.case.speed_rpm * 60.0 / (r.case.geometry.strokes.cycle_deg() / 360.0);
@@ -559,7 +586,8 @@ fn evaluate_engine(
                 mode: "normal",
                 cylinders,
                 summary: normal_s,
-                converged: normal_ok,
+                converged: normal_ok.0,
+                valid: normal_ok.1,
             }],
         });
     }
@@ -591,19 +619,22 @@ fn evaluate_engine(
                 mode: "normal",
                 cylinders: 0,
                 summary: normal_s,
-                converged: normal_ok,
+                converged: normal_ok.0,
+                valid: normal_ok.1,
             },
             ModeOut {
                 mode: "cda_active",
                 cylinders: cylinders - deactivated,
                 summary: active_s,
-                converged: active_ok,
+                converged: active_ok.0,
+                valid: active_ok.1,
             },
             ModeOut {
                 mode: "cda_deactivated",
                 cylinders: deactivated,
                 summary: deact_s,
-                converged: deact_ok,
+                converged: deact_ok.0,
+                valid: deact_ok.1,
             },
         ],
     })

@@ -7,7 +7,7 @@
 
 use crate::contact::AsperityModel;
 use crate::engine::{Geometry, LinerTemperature, PressureTrace, SingleZone, Strokes};
-use crate::film::Cavitation;
+use crate::film::{Cavitation, CavityVenting};
 use crate::lubricant::{Lubricant, ViscosityTemperature};
 use crate::model::{Case, GasRule, SolverSettings, Surfaces};
 use crate::presets::{self, OilPreset, OilProperties, Preset};
@@ -250,7 +250,7 @@ pub struct SolverInput {
     pub max_crank_step_deg: Option<f64>,
     /// Nodes across the ring face.
     pub axial_nodes: Option<usize>,
-    /// `jfo` (default), `reynolds`, `half_sommerfeld`.
+    /// `jfo` (default), `reynolds`, `half_sommerfeld`, `open`.
     pub cavitation: Option<CavitationInput>,
     /// `exact` (default), `polynomial`, `power_law`.
     pub asperity_model: Option<AsperityInput>,
@@ -258,7 +258,9 @@ pub struct SolverInput {
     pub max_cycles: Option<usize>,
     /// Periodicity tolerance (relative).
     pub periodic_tolerance: Option<f64>,
-    /// Cavitation pressure [kPa, absolute].
+    /// A fixed cavitation pressure [kPa, absolute], in place of the gas-aware
+    /// cavity (a closed cavity at atmospheric pressure, one open to a ring edge
+    /// at that edge's gas pressure).
     pub cavitation_pressure_kpa: Option<f64>,
     /// `coupled` (default: the ring-pack gas-flow model) or `uncoupled` (the
     /// pressure rule without gas flow).
@@ -317,6 +319,8 @@ pub enum CavitationInput {
     Reynolds,
     /// Half-Sommerfeld.
     HalfSommerfeld,
+    /// Open cavitation: separation without reformation.
+    Open,
 }
 
 /// Asperity model names.
@@ -839,17 +843,20 @@ fn resolve_with(req: &EvalRequest, build_table: bool) -> Result<Resolved, InputE
         .map_err(|m| InputError::other("preset", Some(preset.name.to_string()), "", m))?;
     // The deactivated cylinder's charge: a gas spring holding what the ring pack
     // leaves it (no net flow over a cycle).
+    let mut trapped_charge = None;
     if mode == CylinderModeInput::CdaDeactivated && op.pressure_trace.is_none() {
         let omega = speed * std::f64::consts::PI / 30.0;
         let eta = lubricant.at_temperature(pack.gas_temperature_k).eta_t;
-        let t = crate::gas::trapped::equilibrium(
-            &pack,
-            &geometry,
+        let t = crate::gas::trapped::equilibrium(&crate::gas::trapped::Spring {
+            pack: &pack,
+            geom: &geometry,
             omega,
-            crankcase * 1e5,
-            engine.trapped_charge_index,
-            eta,
-        )
+            crankcase_pa: crankcase * 1e5,
+            index: engine.trapped_charge_index,
+            flank_eta: eta,
+            friction: &|_| 0.0,
+            substep_deg: crate::gas::trapped::SUBSTEP_DEG,
+        })
         .map_err(|m| {
             InputError::other(
                 "operating.cylinder_mode",
@@ -866,6 +873,10 @@ fn resolve_with(req: &EvalRequest, build_table: bool) -> Result<Resolved, InputE
         )
         .map_err(|e| InputError::other("operating.cylinder_mode", None, "", e.to_string()))?;
         motored_pressure = None;
+        trapped_charge = Some(crate::model::TrappedCharge {
+            index: engine.trapped_charge_index,
+            bdc_pressure_pa: t.bdc_pressure_pa,
+        });
     }
 
     // ---- emissions (spark ignition) ----
@@ -913,13 +924,15 @@ fn resolve_with(req: &EvalRequest, build_table: bool) -> Result<Resolved, InputE
         0.1,
         "",
     )?;
-    let p_cav = check(
-        "solver.cavitation_pressure_kpa",
-        sv.cavitation_pressure_kpa.unwrap_or(101.325),
-        0.0,
-        500.0,
-        "kPa",
-    )? * 1e3;
+    // Gas-aware cavities unless a fixed cavitation pressure is asked for; the
+    // release pressure of a closed cavity is atmospheric (seed 003).
+    let (p_cav, cavity_venting) = match sv.cavitation_pressure_kpa {
+        None => (crate::lubricant::P_ATM, CavityVenting::Gas),
+        Some(v) => (
+            check("solver.cavitation_pressure_kpa", v, 0.0, 500.0, "kPa")? * 1e3,
+            CavityVenting::Fixed,
+        ),
+    };
     let solver = SolverSettings {
         crank_step_deg: step,
         max_crank_step_deg: max_step,
@@ -928,6 +941,7 @@ fn resolve_with(req: &EvalRequest, build_table: bool) -> Result<Resolved, InputE
             CavitationInput::Jfo => Cavitation::Jfo,
             CavitationInput::Reynolds => Cavitation::Reynolds,
             CavitationInput::HalfSommerfeld => Cavitation::HalfSommerfeld,
+            CavitationInput::Open => Cavitation::Open,
         },
         asperity_model: match sv.asperity_model.unwrap_or(AsperityInput::Exact) {
             AsperityInput::Exact => AsperityModel::Exact,
@@ -935,6 +949,7 @@ fn resolve_with(req: &EvalRequest, build_table: bool) -> Result<Resolved, InputE
             AsperityInput::PowerLaw => AsperityModel::PowerLaw,
         },
         cavitation_pressure_pa: p_cav,
+        cavity_venting,
         max_cycles,
         periodic_tolerance: ptol,
         film_tolerance: 1e-11,
@@ -995,6 +1010,7 @@ fn resolve_with(req: &EvalRequest, build_table: bool) -> Result<Resolved, InputE
                 solver,
                 emissions,
                 circumferential,
+                trapped_charge,
             },
             build_table,
         )?,

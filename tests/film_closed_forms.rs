@@ -78,6 +78,7 @@ fn steady_solve(
     let mut st = FilmState::flooded(n, P_ATM, h0);
     let rep = solver.solve::<fn(f64) -> (f64, f64)>(&c, &mut st, None);
     assert!(rep.converged, "{cav:?} {rep:?}");
+    let pc = solver.node_cavity_pressure(&c, &st).to_vec();
     let fr = friction(
         solver.grid(),
         &st,
@@ -87,6 +88,7 @@ fn steady_solve(
         &NoContact,
         0.0,
         None,
+        &pc,
     );
     // Loads relative to the ambient (cavitation) pressure.
     (fr.film_load - P_ATM * B, fr.viscous, solver, st)

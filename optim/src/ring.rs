@@ -279,6 +279,17 @@ impl RingProblem {
             }
             let resp =
                 ringpack::report::evaluate(&req.to_string(), &|| 0.0).map_err(|e| e.message)?;
+            // A result that is not valid is an artefact of the solve, not a value:
+            // the evaluation fails (the line search backs off from it, NSGA-II and
+            // the samples record it as infeasible).
+            let d = &resp.diagnostics;
+            if !d.valid {
+                return Err(format!(
+                    "the evaluation at this design is not valid: {} failed steps, {} steps \
+                     whose friction aids the motion, orbit of {} cycles (0: not periodic)",
+                    d.failed_steps, d.friction_aiding_steps, d.orbit_cycles
+                ));
+            }
             summaries.push(serde_json::to_value(resp.summary).map_err(|e| e.to_string())?);
         }
         Ok(summaries)

@@ -126,6 +126,40 @@ const COUPLING_FRICTION_FLOOR_N_PER_M: f64 = 1.0;
 const COUPLING_PRESSURE_TOLERANCE: f64 = 0.1 * COUPLING_TOLERANCE;
 /// Iteration limit of the film-gas coupling of one step.
 const COUPLING_MAX_ITERATIONS: usize = 8;
+/// Longest orbit (in cycles) that the march recognises when the cycle does not
+/// repeat itself.
+const MAX_ORBIT_CYCLES: usize = 4;
+
+/// What one cycle's periodicity is judged by.
+struct CycleTrace {
+    /// Minimum film at each step [m].
+    films: Vec<f64>,
+    /// Friction work of the cycle [J].
+    fmep: f64,
+    /// Back pressure at each step [Pa].
+    backs: Vec<f64>,
+    /// Gas into the crankcase over the cycle [kg].
+    blowby: f64,
+}
+
+impl CycleTrace {
+    /// Largest relative change from `other`: FMEP, the film node by node, the
+    /// back-pressure trace against the peak cylinder pressure `p_scale`, and the
+    /// blow-by of the cycle.
+    fn difference(&self, other: &CycleTrace, p_scale: f64) -> f64 {
+        let mut r: f64 = ((self.fmep - other.fmep) / self.fmep.abs().max(1e-300)).abs();
+        for (a, p) in self.films.iter().zip(&other.films) {
+            r = r.max(((a - p) / a).abs());
+        }
+        for (a, p) in self.backs.iter().zip(&other.backs) {
+            r = r.max((a - p).abs() / p_scale);
+        }
+        if self.blowby != 0.0 {
+            r = r.max(((self.blowby - other.blowby) / self.blowby).abs());
+        }
+        r
+    }
+}
 
 /// Result of a full cycle computation.
 #[derive(Debug, Clone, PartialEq)]
@@ -281,6 +315,7 @@ pub fn film_solver(case: &Case) -> FilmSolver {
             cavitation: set.cavitation,
             max_iterations: set.film_max_iterations,
             tolerance: set.film_tolerance,
+            venting: set.cavity_venting,
         },
         FlowRoughness {
             sigma_m: case.surfaces.sigma(),
@@ -290,7 +325,86 @@ pub fn film_solver(case: &Case) -> FilmSolver {
 }
 
 /// Run the coupled cycle of `case` to a periodic solution.
+///
+/// A deactivated cylinder's charge ([`Case::trapped_charge`]) was found with the
+/// ring's friction taken as zero; the friction moves the ring in its groove and
+/// so the flank flows that fill and empty the cylinder. The cycle is run, the
+/// charge settled again under that cycle's friction (interpolated in the crank
+/// angle), and the cycle run once more at the settled charge (its net blow-by is
+/// the closure's remaining imbalance).
 pub fn run(case: &Case) -> CycleResult {
+    let first = run_periodic(case);
+    let (
+        Some(tc),
+        GasRule::Coupled {
+            pack,
+            crankcase_pressure_pa,
+        },
+    ) = (case.trapped_charge, &case.gas)
+    else {
+        return first;
+    };
+    let face = case.ring.face_length(case.geometry.bore_m);
+    let cycle_deg = case.geometry.strokes.cycle_deg();
+    let crank: Vec<f64> = first.steps.iter().map(|r| r.crank_deg).collect();
+    let f: Vec<f64> = first.steps.iter().map(|r| r.friction_n / face).collect();
+    let friction = |c: f64| periodic_linear(&crank, &f, cycle_deg, c);
+    let omega = case.speed_rpm * std::f64::consts::PI / 30.0;
+    let eta = case.lubricant.at_temperature(pack.gas_temperature_k).eta_t;
+    let settled = crate::gas::trapped::equilibrium(&crate::gas::trapped::Spring {
+        pack,
+        geom: &case.geometry,
+        omega,
+        crankcase_pa: *crankcase_pressure_pa,
+        index: tc.index,
+        flank_eta: eta,
+        friction: &friction,
+        substep_deg: case.solver.gas_substep_deg,
+    })
+    .ok()
+    .and_then(|t| {
+        crate::engine::cda::gas_spring(&case.geometry, t.bdc_pressure_pa, tc.index, 1.0)
+            .ok()
+            .map(|p| (t, p))
+    });
+    let Some((t, pressure)) = settled else {
+        // The first run stands; its net flow says how far from settled it is.
+        return first;
+    };
+    let mut again = case.clone();
+    again.cylinder_pressure = pressure;
+    again.trapped_charge = Some(crate::model::TrappedCharge {
+        bdc_pressure_pa: t.bdc_pressure_pa,
+        ..tc
+    });
+    run_periodic(&again)
+}
+
+/// `y` at `x` by linear interpolation over the periodic samples (`xs` ascending
+/// within one period `period`).
+fn periodic_linear(xs: &[f64], ys: &[f64], period: f64, x: f64) -> f64 {
+    let n = xs.len();
+    if n == 0 {
+        return 0.0;
+    }
+    let x = x.rem_euclid(period);
+    let k = xs.partition_point(|&v| v <= x);
+    let (x0, y0, x1, y1) = if k == 0 {
+        (xs[n - 1] - period, ys[n - 1], xs[0], ys[0])
+    } else if k == n {
+        (xs[n - 1], ys[n - 1], xs[0] + period, ys[0])
+    } else {
+        (xs[k - 1], ys[k - 1], xs[k], ys[k])
+    };
+    if x1 > x0 {
+        y0 + (y1 - y0) * (x - x0) / (x1 - x0)
+    } else {
+        y0
+    }
+}
+
+/// The march of [`run`], at the case's cylinder pressure as given.
+fn run_periodic(case: &Case) -> CycleResult {
     let geo = &case.geometry;
     let set = &case.solver;
     let grid = time_grid(case);
@@ -352,11 +466,13 @@ pub fn run(case: &Case) -> CycleResult {
         .as_ref()
         .map(|st| CircumferentialTrace::new(st, case, &grid));
     let mut steps = vec![StepRecord::default(); n_steps];
-    type CycleTrace = (Vec<f64>, f64, Vec<f64>, f64);
-    let mut prev_cycle: Option<CycleTrace> = None;
+    // The last cycles' traces, newest first, to recognise a periodic cycle (lag 1)
+    // or an orbit of up to MAX_ORBIT_CYCLES cycles.
+    let mut past_cycles: Vec<CycleTrace> = Vec::new();
     let mut periodicity_residual = f64::INFINITY;
     let mut cycles = 0;
     let mut periodic = false;
+    let mut orbit_cycles = 0;
     let mut total_iterations = 0usize;
     let gt_law = GtLaw::new(&gt);
     // The gas model, when coupled: its state at the previous node, the friction on
@@ -585,6 +701,8 @@ pub fn run(case: &Case) -> CycleResult {
                         let c = common.with(&t.mass_hist, theta_inlets[j]);
                         t.eta_node
                             .copy_from_slice(t.solver.node_viscosity(&c, &t.state));
+                        t.pc_node
+                            .copy_from_slice(t.solver.node_cavity_pressure(&c, &t.state));
                         friction(
                             t.solver.grid(),
                             &t.state,
@@ -594,6 +712,7 @@ pub fn run(case: &Case) -> CycleResult {
                             &gt_law,
                             case.surfaces.boundary_shear_coefficient,
                             Some(&t.eta_node),
+                            &t.pc_node,
                         )
                     });
                     for (j, f) in solved.into_iter().enumerate() {
@@ -718,26 +837,32 @@ pub fn run(case: &Case) -> CycleResult {
             .iter()
             .map(|r| r.cylinder_pressure_pa)
             .fold(0.0, f64::max);
-        if let Some((prev_films, prev_fmep, prev_backs, prev_blowby)) = &prev_cycle {
-            let mut r: f64 = ((fmep - prev_fmep) / fmep.abs().max(1e-300)).abs();
-            for (a, p) in films.iter().zip(prev_films) {
-                r = r.max(((a - p) / a).abs());
-            }
-            // The gas: the back-pressure trace against the peak cylinder pressure,
-            // and the blow-by of the cycle.
-            for (a, p) in backs.iter().zip(prev_backs) {
-                r = r.max((a - p).abs() / p_scale);
-            }
-            if blowby != 0.0 {
-                r = r.max(((blowby - prev_blowby) / blowby).abs());
-            }
-            periodicity_residual = r;
-            if r <= set.periodic_tolerance {
+        let now = CycleTrace {
+            films,
+            fmep,
+            backs,
+            blowby,
+        };
+        if let Some(prev) = past_cycles.first() {
+            periodicity_residual = now.difference(prev, p_scale);
+            if periodicity_residual <= set.periodic_tolerance {
                 periodic = true;
+                orbit_cycles = 1;
+                break;
+            }
+            // Not periodic: has it settled into an orbit of several cycles?
+            let orbit = past_cycles
+                .iter()
+                .enumerate()
+                .skip(1)
+                .find(|(_, old)| now.difference(old, p_scale) <= set.periodic_tolerance);
+            if let Some((lag, _)) = orbit {
+                orbit_cycles = lag + 1;
                 break;
             }
         }
-        prev_cycle = Some((films, fmep, backs, blowby));
+        past_cycles.insert(0, now);
+        past_cycles.truncate(MAX_ORBIT_CYCLES);
     }
     let summary = summary::summarise(&steps, &grid, case);
     let mut diagnostics = summary::diagnose(
@@ -748,6 +873,8 @@ pub fn run(case: &Case) -> CycleResult {
         total_iterations,
         &grid,
     );
+    diagnostics.orbit_cycles = orbit_cycles;
+    diagnostics.valid = diagnostics.valid && orbit_cycles > 0;
     if gas_model.is_some() {
         diagnostics.gas_mass_balance_residual = Some(gas_mass_balance_residual);
     }

@@ -102,7 +102,30 @@ pub struct Diagnostics {
     pub max_coupling_residual: f64,
     /// Mean Newton iterations per step over all cycles.
     pub mean_newton_iterations_per_step: f64,
+    /// 1: the last cycle repeats the one before it (periodic); m > 1: the march
+    /// settled into an orbit of m cycles (the last cycle repeats the one m cycles
+    /// before, not the one before); 0: neither within `max_cycles`.
+    pub orbit_cycles: usize,
+    /// Steps of the last cycle whose friction aided the ring's motion instead of
+    /// resisting it (F V_p > [`AIDING_POWER_SHARE`] of the mean friction power).
+    pub friction_aiding_steps: usize,
+    /// Friction work done with the motion at those steps, over the cycle's
+    /// friction work [-].
+    pub friction_aiding_work_share: f64,
+    /// Friction work at steps that failed or needed the bracketed fallback, over
+    /// the cycle's friction work [-].
+    pub failed_work_share: f64,
+    /// The figures can be used as values: every step converged (film and gas),
+    /// friction never aided the motion, and the cycle is periodic or a reported
+    /// orbit. A result that is not valid is an artefact of the solve, not an
+    /// answer: `optim` counts it as a failed evaluation.
+    pub valid: bool,
 }
+
+/// Friction power with the ring's motion, relative to the cycle's mean friction
+/// power, above which a step counts as one whose friction aids the motion [-]
+/// (near the dead centres both factors vanish, and the product's sign is noise).
+pub const AIDING_POWER_SHARE: f64 = 1e-6;
 
 /// Friction work per cycle [J].
 pub fn friction_work(steps: &[StepRecord], grid: &CrankGrid) -> f64 {
@@ -194,8 +217,29 @@ pub fn diagnose(
         .iter()
         .filter(|r| !r.converged || !r.gas_converged)
         .count();
+    let work = friction_work(steps, grid);
+    let mean_power = work / grid.period_s();
+    let mut aiding = 0;
+    let mut aiding_work = 0.0;
+    let mut failed_work = 0.0;
+    for (r, w) in steps.iter().zip(&grid.weight_s) {
+        let with_motion = r.friction_n * r.piston_velocity;
+        if with_motion > AIDING_POWER_SHARE * mean_power {
+            aiding += 1;
+            aiding_work += with_motion * w;
+        }
+        if !r.converged || !r.gas_converged || r.used_fallback {
+            failed_work += r.friction_power_w * w;
+        }
+    }
+    let share = |x: f64| if work > 0.0 { x / work } else { 0.0 };
     Diagnostics {
         converged: periodic && failed == 0,
+        orbit_cycles: usize::from(periodic),
+        friction_aiding_steps: aiding,
+        friction_aiding_work_share: share(aiding_work),
+        failed_work_share: share(failed_work),
+        valid: failed == 0 && aiding == 0 && work.is_finite(),
         cycles,
         periodicity_residual,
         crank_step_deg: grid.dead_centre_step_deg,

@@ -30,6 +30,8 @@ pub struct Track {
     pub mass_hist: Vec<f64>,
     /// Viscosity at the nodes of the last solve [Pa s].
     pub eta_node: Vec<f64>,
+    /// Cavity pressure at the nodes of the last solve [Pa].
+    pub pc_node: Vec<f64>,
     mass_next: Vec<f64>,
 }
 
@@ -46,7 +48,7 @@ pub struct Common<'a> {
     pub p_lower: f64,
     /// Pressure above the ring [Pa].
     pub p_upper: f64,
-    /// Cavitation pressure [Pa].
+    /// Release pressure of a closed cavity [Pa] (see [`crate::film::CavityVenting`]).
     pub p_cav: f64,
 }
 
@@ -85,6 +87,7 @@ impl Track {
             mass_prev2: vec![0.0; n],
             mass_hist: vec![0.0; n],
             eta_node: vec![0.0; n],
+            pc_node: vec![0.0; n],
             mass_next: mass,
         }
     }
@@ -134,6 +137,7 @@ impl Track {
         self.mass_prev.copy_from_slice(&other.mass_prev);
         self.mass_prev2.copy_from_slice(&other.mass_prev2);
         self.eta_node.copy_from_slice(&other.eta_node);
+        self.pc_node.copy_from_slice(&other.pc_node);
     }
 
     /// Keep the solved film as the history of the next step; returns the film's

@@ -45,6 +45,8 @@ pub trait Asperities {
 /// Friction and loads of the solved `state` (see the module doc for the equations).
 /// `eta_node`, when given, holds the viscosity at each node of `state` (from the
 /// film solver's evaluation), which saves evaluating the Roelands law again.
+/// `p_c` is the cavity pressure of each node the film was solved with
+/// ([`super::FilmSolver::node_cavity_pressure`]).
 #[allow(clippy::too_many_arguments)]
 #[allow(clippy::needless_range_loop)] // several arrays share the node index
 pub fn friction(
@@ -56,6 +58,7 @@ pub fn friction(
     asperities: &impl Asperities,
     boundary_shear_coefficient: f64,
     eta_node: Option<&[f64]>,
+    p_c: &[f64],
 ) -> FrictionPerLength {
     let n = grid.len();
     let sigma = rough.sigma_m;
@@ -66,8 +69,15 @@ pub fn friction(
     // half-Sommerfeld conditions, the Couette flux leaving the last full-film node
     // is spread over the cavitated gap (streamers), theta = G_full / G.
     let mut theta_shear = vec![1.0; n];
-    if cavitation == Cavitation::Jfo {
+    if matches!(cavitation, Cavitation::Jfo | Cavitation::Open) {
         theta_shear.copy_from_slice(&state.theta);
+        // The trailing edge node carries the oil that leaves, the film fraction of
+        // the node before it (the solver holds the edge itself at 1).
+        if c.u >= 0.0 {
+            theta_shear[n - 1] = state.theta[n - 2];
+        } else {
+            theta_shear[0] = state.theta[1];
+        }
     } else {
         let g = |i: usize| {
             let h = state.h_m + grid.hs_node[i];
@@ -81,7 +91,7 @@ pub fn friction(
         let mut g_full = g(order[0]) * state.theta[order[0]];
         for &i in &order {
             let interior = i > 0 && i + 1 < n;
-            if interior && state.p[i] <= c.p_cav {
+            if interior && state.p[i] <= p_c[i] {
                 theta_shear[i] = (g_full / g(i)).min(1.0);
             } else {
                 g_full = g(i) * state.theta[i];
@@ -102,7 +112,7 @@ pub fn friction(
         let h = state.h_m + grid.hs_node[i];
         let hr = h / sigma;
         let p = if hs && i > 0 && i + 1 < n {
-            state.p[i].max(c.p_cav)
+            state.p[i].max(p_c[i])
         } else {
             state.p[i]
         };
@@ -112,12 +122,12 @@ pub fn friction(
             (state.p[n - 1] - state.p[n - 2]) / grid.dx
         } else {
             let pm = if hs {
-                state.p[i - 1].max(c.p_cav)
+                state.p[i - 1].max(p_c[i - 1])
             } else {
                 state.p[i - 1]
             };
             let pp = if hs {
-                state.p[i + 1].max(c.p_cav)
+                state.p[i + 1].max(p_c[i + 1])
             } else {
                 state.p[i + 1]
             };

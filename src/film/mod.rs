@@ -15,6 +15,6 @@ pub mod reynolds2d;
 pub mod tridiag;
 
 pub use reynolds::{
-    Cavitation, FilmBalance, FilmGrid, FilmSettings, FilmSolver, FilmState, FlowRoughness,
-    LoadTarget, SolveReport, StepConditions,
+    Cavitation, CavityVenting, FilmBalance, FilmGrid, FilmSettings, FilmSolver, FilmState,
+    FlowRoughness, LoadTarget, SolveReport, StepConditions,
 };

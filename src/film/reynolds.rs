@@ -61,6 +61,35 @@ pub enum Cavitation {
     Reynolds,
     /// Full-Sommerfeld solution with pressures below p_c set to p_c afterwards.
     HalfSommerfeld,
+    /// Open cavitation: film separation without reformation (seed 003, after
+    /// Richardson and Borman 1992 and Ma and Smith 1996). The mass-conserving
+    /// JFO conditions with the outlet gas pressure as the cavity pressure over the
+    /// whole diverging side of the face, from the apex to the trailing edge: where
+    /// the film would fall below the gas behind the ring it separates, and the
+    /// outlet gas pressure acts over the whole separated region.
+    Open,
+}
+
+impl Cavitation {
+    /// The JFO complementarity (film fraction an unknown): `Jfo` and `Open`.
+    fn film_fraction(self) -> bool {
+        matches!(self, Cavitation::Jfo | Cavitation::Open)
+    }
+}
+
+/// Where a cavity takes its pressure from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CavityVenting {
+    /// Gas-aware (default): a cavity that opens to a ring edge through gas is
+    /// ventilated at that edge's pressure; a closed cavity is at the release
+    /// pressure `p_cav` of [`StepConditions`], but never above either edge's gas.
+    /// The trailing edge is always gas (the oil leaving is carried away on the
+    /// liner); the leading edge is gas when the inlet is starved
+    /// (`theta_inlet < 1`), oil when it is flooded.
+    Gas,
+    /// The cavity is at `p_cav` whatever the gas around the ring (the explicit
+    /// override `solver.cavitation_pressure_kpa`).
+    Fixed,
 }
 
 /// The fixed part of the problem: grid and profile.
@@ -133,6 +162,8 @@ pub struct FilmSettings {
     pub max_iterations: usize,
     /// Convergence tolerance on the scaled residuals (mass, complementarity, load).
     pub tolerance: f64,
+    /// Where a cavity takes its pressure from.
+    pub venting: CavityVenting,
 }
 
 impl Default for FilmSettings {
@@ -141,6 +172,7 @@ impl Default for FilmSettings {
             cavitation: Cavitation::Jfo,
             max_iterations: 60,
             tolerance: 1e-10,
+            venting: CavityVenting::Gas,
         }
     }
 }
@@ -176,7 +208,8 @@ pub struct StepConditions<'a> {
     pub p_lower: f64,
     /// Pressure at x = +b/2 (above the ring) [Pa, absolute].
     pub p_upper: f64,
-    /// Cavitation pressure [Pa, absolute].
+    /// Release pressure of a closed cavity [Pa, absolute] (with
+    /// [`CavityVenting::Fixed`], the pressure of every cavity).
     pub p_cav: f64,
     /// Film fraction of the oil entering at the inlet edge (1 = flooded).
     pub theta_inlet: f64,
@@ -292,6 +325,9 @@ pub struct FilmSolver {
     evaluated: EvalKey,
     /// Round-off floor of the mass residual at the last evaluation [kg/(m s)].
     roundoff_floor: f64,
+    /// Cavity pressure p_c of each node at the last evaluation [Pa, absolute]
+    /// (see [`FilmSolver::cavity_pressures`]).
+    pc: Vec<f64>,
 }
 
 /// The inputs of [`FilmSolver::evaluate`], to recognise a repeated evaluation.
@@ -301,6 +337,7 @@ struct EvalKey {
     oil: Option<OilState>,
     u: f64,
     dt: f64,
+    p_cav: f64,
     mass_prev: Vec<f64>,
     p: Vec<f64>,
     theta: Vec<f64>,
@@ -313,6 +350,7 @@ impl EvalKey {
             && self.oil.as_ref() == Some(c.oil)
             && self.u == c.u
             && self.dt == c.dt
+            && self.p_cav == c.p_cav
             && self.h_m == state.h_m
             && self.p == state.p
             && self.theta == state.theta
@@ -324,6 +362,7 @@ impl EvalKey {
         self.oil = Some(*c.oil);
         self.u = c.u;
         self.dt = c.dt;
+        self.p_cav = c.p_cav;
         self.h_m = state.h_m;
         self.p.clone_from(&state.p);
         self.theta.clone_from(&state.theta);
@@ -331,6 +370,13 @@ impl EvalKey {
         self.mass_prev.extend_from_slice(c.mass_prev);
     }
 }
+
+/// A node counts as cavitated, in the connectivity of a vented cavity, below this
+/// margin of a full film fraction [-].
+const CAVITATED_THETA_MARGIN: f64 = 1e-9;
+/// For the Reynolds and half-Sommerfeld conditions (no film fraction), a node
+/// counts as cavitated within this share of the edge pressure above it [-].
+const CAVITATED_PRESSURE_MARGIN: f64 = 1e-9;
 
 /// Asperity contributions below this share of the load (film and asperity) are
 /// not evaluated: 1e-30 is fourteen orders of magnitude below the resolution of a
@@ -411,11 +457,13 @@ impl FilmSolver {
             wa_node: z(n),
             dwa_node: z(n),
             roundoff_floor: 0.0,
+            pc: z(n),
             evaluated: EvalKey {
                 valid: false,
                 oil: None,
                 u: 0.0,
                 dt: 0.0,
+                p_cav: 0.0,
                 mass_prev: z(n),
                 p: z(n),
                 theta: z(n),
@@ -467,7 +515,7 @@ impl FilmSolver {
             state.theta[0] = 1.0;
             state.theta[n - 1] = c.theta_inlet;
         }
-        if self.settings.cavitation != Cavitation::Jfo {
+        if !self.settings.cavitation.film_fraction() {
             for t in state.theta[1..n - 1].iter_mut() {
                 *t = 1.0;
             }
@@ -577,7 +625,86 @@ impl FilmSolver {
         // A residual made of terms this large cannot be resolved below a few
         // round-offs of them: the floor that the convergence test allows for.
         self.roundoff_floor = 16.0 * f64::EPSILON * term_max;
+        self.cavity_pressures(c, state);
         self.evaluated.record(c, state);
+    }
+
+    /// The cavity pressure p_c of each node at `state`, into `self.pc`.
+    ///
+    /// With [`CavityVenting::Fixed`] every node has `c.p_cav`. With
+    /// [`CavityVenting::Gas`] a closed cavity is at
+    /// p_closed = min(p_cav, p_lower, p_upper) (the release pressure, never above
+    /// the gas around the ring), and a cavity connected to a gas edge through
+    /// cavitated nodes is at that edge's pressure: from each gas edge inward, the
+    /// node next to it and every node of the cavitated run that follows, up to and
+    /// including the first full-film node (which, should it cavitate, opens into
+    /// the run), take the edge's pressure. A node that two runs reach takes the
+    /// lower. The trailing edge is gas; the leading one when the inlet is starved.
+    /// [`Cavitation::Open`] vents the whole diverging side (apex to trailing edge)
+    /// at the trailing edge's pressure. The assignment is piecewise constant in the
+    /// state: the Newton iteration sees it as fixed, and a converged solution is
+    /// consistent with it because it is evaluated at that solution.
+    fn cavity_pressures(&mut self, c: &StepConditions, state: &FilmState) {
+        let n = self.grid.len();
+        let mode = self.settings.cavitation;
+        if self.settings.venting == CavityVenting::Fixed {
+            self.pc[..n].fill(c.p_cav);
+            return;
+        }
+        let apex = self.apex.unwrap_or_else(|| {
+            (0..n)
+                .min_by(|&a, &b| self.grid.hs_node[a].total_cmp(&self.grid.hs_node[b]))
+                .unwrap_or(0)
+        });
+        let pc = &mut self.pc[..n];
+        pc.fill(c.p_cav.min(c.p_lower).min(c.p_upper));
+        // Leading edge: the lower one (node 0) when the liner moves to +x.
+        let lead_low = c.u >= 0.0;
+        let (p_in, p_out) = if lead_low {
+            (c.p_lower, c.p_upper)
+        } else {
+            (c.p_upper, c.p_lower)
+        };
+        // Interior node `j` steps inward from an edge (j = 0 is next to it).
+        let node = |from_low: bool, j: usize| if from_low { 1 + j } else { n - 2 - j };
+        let ff = mode.film_fraction();
+        let cavitated = |i: usize, p_edge: f64| {
+            if ff {
+                state.theta[i] < 1.0 - CAVITATED_THETA_MARGIN
+            } else {
+                state.p[i] <= p_edge + CAVITATED_PRESSURE_MARGIN * p_edge.abs().max(1.0)
+            }
+        };
+        // Open cavitation: the diverging side, apex to trailing edge, is vented
+        // whatever its state (no reformation), even where p_out is above p_closed;
+        // the run goes on beyond the apex where the film is cavitated there too.
+        let first_out = if mode == Cavitation::Open {
+            let k = if lead_low {
+                (n - 2).saturating_sub(apex)
+            } else {
+                apex.saturating_sub(1)
+            };
+            let k = k.min(n - 3);
+            for j in 0..=k {
+                pc[node(!lead_low, j)] = p_out;
+            }
+            k
+        } else {
+            0
+        };
+        let mut vent = |from_low: bool, p_edge: f64, first: usize| {
+            for j in 0..n - 2 {
+                let i = node(from_low, j);
+                pc[i] = pc[i].min(p_edge);
+                if j >= first && !cavitated(i, p_edge) {
+                    break;
+                }
+            }
+        };
+        vent(!lead_low, p_out, first_out);
+        if c.theta_inlet < 1.0 {
+            vent(lead_low, p_in, 0);
+        }
     }
 
     fn scales<A: Fn(f64) -> (f64, f64)>(
@@ -612,14 +739,14 @@ impl FilmSolver {
     }
 
     /// Load carried by the film (trapezoid of p, half-Sommerfeld truncated) [N/m].
-    fn film_pressure_load(&self, c: &StepConditions, state: &FilmState) -> f64 {
+    fn film_pressure_load(&self, state: &FilmState) -> f64 {
         let n = self.grid.len();
         let hs = self.settings.cavitation == Cavitation::HalfSommerfeld;
         let mut wh = 0.0;
         for i in 0..n {
             let w = self.grid.weight(i);
             let p = if hs && i > 0 && i + 1 < n {
-                state.p[i].max(c.p_cav)
+                state.p[i].max(self.pc[i])
             } else {
                 state.p[i]
             };
@@ -640,12 +767,11 @@ impl FilmSolver {
     /// smaller still. The kept terms are summed in node order, as the full sum is.
     fn loads<A: Fn(f64) -> (f64, f64)>(
         &mut self,
-        c: &StepConditions,
         state: &FilmState,
         asperity: &A,
     ) -> (f64, f64, f64) {
         let n = self.grid.len();
-        let wh = self.film_pressure_load(c, state);
+        let wh = self.film_pressure_load(state);
         let (lo, hi) = match self.apex {
             None => {
                 for i in 0..n {
@@ -756,6 +882,7 @@ impl FilmSolver {
         let g = &self.g_face[..n - 1];
         let dg = &self.dg_face[..n - 1];
         let res = &self.res[..m];
+        let pc = &self.pc[..n];
         let coef_p = &self.coef_p[..m];
         let off_p = &self.off_p[..m];
         let coef_t = &self.coef_t[..m];
@@ -816,7 +943,7 @@ impl FilmSolver {
             // Combine into the row of the reduced system.
             let (mut lo, mut di, mut up_, mut rhs, jyr);
             match mode {
-                Cavitation::Jfo => {
+                Cavitation::Jfo | Cavitation::Open => {
                     let inv = 1.0 / s.r;
                     di = (jp_i * coef_p[k] + jt_i * coef_t[k]) * inv;
                     rhs = -(res[k] + jp_i * off_p[k] + jt_i * off_t[k]) * inv;
@@ -836,7 +963,7 @@ impl FilmSolver {
                     // Semismooth Newton on min(p - p_c, R) (primal-dual active
                     // set): it moves the whole rupture front in one step where
                     // the smoother Fischer-Burmeister form creeps node by node.
-                    let a = (p[i] - c.p_cav) / s.p;
+                    let a = (p[i] - pc[i]) / s.p;
                     let b = res[k] / s.rc;
                     if a <= b {
                         di = 1.0 / s.p;
@@ -901,7 +1028,7 @@ impl FilmSolver {
         // 4-5. The solution is a fixed point of the projection; a projected trial
         // must still decrease the merit, and the first one that does not switches
         // the projection off for the rest of the solve.
-        let mut project = mode == Cavitation::Jfo;
+        let mut project = mode.film_fraction();
         // Scales and merit of `state` when the workspace already holds its evaluation
         // (the line search evaluated the trial that became `state`).
         let mut carried: Option<(Scales, (f64, f64, f64, f64))> = None;
@@ -920,7 +1047,7 @@ impl FilmSolver {
                 None => {
                     let s = self.scales(c, state, load);
                     self.evaluate(c, state);
-                    (s, self.merit(c, state, load, &s))
+                    (s, self.merit(state, load, &s))
                 }
             };
             report.iterations = iter;
@@ -962,8 +1089,8 @@ impl FilmSolver {
                 let i = k + 1;
                 // Per-node elimination: dp = coef_p z + off_p, dtheta = coef_t z + off_t.
                 match mode {
-                    Cavitation::Jfo => {
-                        let a = (state.p[i] - c.p_cav) / s.p;
+                    Cavitation::Jfo | Cavitation::Open => {
+                        let a = (state.p[i] - self.pc[i]) / s.p;
                         let b = 1.0 - state.theta[i];
                         let r = (a * a + b * b).sqrt();
                         let (ga, gb) = if r > 1e-300 {
@@ -1017,7 +1144,11 @@ impl FilmSolver {
                 let hs = mode == Cavitation::HalfSommerfeld;
                 for k in 0..m {
                     let i = k + 1;
-                    let ind = if hs && state.p[i] < c.p_cav { 0.0 } else { 1.0 };
+                    let ind = if hs && state.p[i] < self.pc[i] {
+                        0.0
+                    } else {
+                        1.0
+                    };
                     let rk = self.grid.weight(i) * ind / s.w;
                     rz1 += rk * self.coef_p[k] * self.rhs1[k];
                     rz2 += rk * self.coef_p[k] * self.rhs2[k];
@@ -1044,11 +1175,11 @@ impl FilmSolver {
                 for k in 0..m {
                     let i = k + 1;
                     let p = state.p[i] + alpha * (self.coef_p[k] * self.rhs1[k] + self.off_p[k]);
-                    if mode == Cavitation::Jfo {
+                    if mode.film_fraction() {
                         let t = state.theta[i]
                             + alpha * (self.coef_t[k] * self.rhs1[k] + self.off_t[k]);
                         if project {
-                            trial.p[i] = p.max(c.p_cav);
+                            trial.p[i] = p.max(self.pc[i]);
                             trial.theta[i] = t.clamp(0.0, 1.0);
                         } else {
                             trial.p[i] = p;
@@ -1068,7 +1199,7 @@ impl FilmSolver {
                 }
                 let st = self.scales(c, &trial, load);
                 self.evaluate(c, &trial);
-                let eval = self.merit(c, &trial, load, &st);
+                let eval = self.merit(&trial, load, &st);
                 carried = Some((st, eval));
                 let mt = eval.0;
                 if mt.is_finite()
@@ -1105,7 +1236,6 @@ impl FilmSolver {
     /// Merit (sum of squared scaled residuals) and the largest of each kind.
     fn merit<A: Fn(f64) -> (f64, f64)>(
         &mut self,
-        c: &StepConditions,
         state: &FilmState,
         load: Option<&LoadTarget<A>>,
         s: &Scales,
@@ -1119,8 +1249,8 @@ impl FilmSolver {
             let k = i - 1;
             let r = self.res[k] / s.r;
             match mode {
-                Cavitation::Jfo => {
-                    let a = (state.p[i] - c.p_cav) / s.p;
+                Cavitation::Jfo | Cavitation::Open => {
+                    let a = (state.p[i] - self.pc[i]) / s.p;
                     let b = 1.0 - state.theta[i];
                     let phi = a + b - (a * a + b * b).sqrt();
                     self.fb[k] = phi;
@@ -1129,7 +1259,7 @@ impl FilmSolver {
                     max_fb = max_fb.max(phi.abs());
                 }
                 Cavitation::Reynolds => {
-                    let a = (state.p[i] - c.p_cav) / s.p;
+                    let a = (state.p[i] - self.pc[i]) / s.p;
                     let r = self.res[k] / s.rc;
                     let phi = a.min(r);
                     self.fb[k] = phi;
@@ -1149,7 +1279,7 @@ impl FilmSolver {
         }
         let mut lr = 0.0;
         if let Some(l) = load {
-            self.last_loads = self.loads(c, state, &l.asperity);
+            self.last_loads = self.loads(state, &l.asperity);
             let (wh, wa, _) = self.last_loads;
             lr = (wh + wa - l.load_n_per_m) / s.w;
             merit += lr * lr;
@@ -1159,8 +1289,20 @@ impl FilmSolver {
 
     /// Film pressure load W_h = integral p dx [N/m] at a solved state (truncated
     /// at p_c for half-Sommerfeld).
-    pub fn film_load(&self, c: &StepConditions, state: &FilmState) -> f64 {
-        self.film_pressure_load(c, state)
+    pub fn film_load(&mut self, c: &StepConditions, state: &FilmState) -> f64 {
+        if !self.evaluated.matches(c, state) {
+            self.evaluate(c, state);
+        }
+        self.film_pressure_load(state)
+    }
+
+    /// Cavity pressure p_c of each node of `state` [Pa, absolute] (evaluated here
+    /// if the last evaluation was of another state).
+    pub fn node_cavity_pressure(&mut self, c: &StepConditions, state: &FilmState) -> &[f64] {
+        if !self.evaluated.matches(c, state) {
+            self.evaluate(c, state);
+        }
+        &self.pc
     }
 
     /// Mass flux at each face [kg/(m s)] and the film mass balance of a solved

@@ -6,9 +6,12 @@
 //! trapped charge's BDC pressure, so the balance is a root on ln p_BDC,
 //! bracketed and closed by Illinois regula falsi.
 //!
-//! Each trial marches the gas model alone (no film: the ring's liner friction
-//! is taken as zero, so only the gas, inertia and weight move it axially) over
-//! [`WARM_UP_CYCLES`] cycles at [`SUBSTEP_DEG`] sub-steps and measures the last.
+//! Each trial marches the gas model alone (no film) over [`WARM_UP_CYCLES`]
+//! cycles at [`SUBSTEP_DEG`] sub-steps and measures the last, with the ring's
+//! liner friction a given function of the crank angle: zero where the request is
+//! resolved, then the friction of a cycle run at that charge, with which
+//! [`crate::cycle::run`] settles the charge again (the friction moves the ring in
+//! its groove and so changes the flank flows).
 
 use super::network::{GasState, GasStep, StepInput};
 use super::RingPack;
@@ -16,7 +19,8 @@ use crate::engine::{cda::gas_spring, Geometry};
 
 /// Cycles marched per trial; the last is measured.
 pub const WARM_UP_CYCLES: usize = 3;
-/// Gas sub-step of the trials [deg].
+/// Gas sub-step of the first search, where the request is resolved [deg] (the
+/// settling in [`crate::cycle::run`] takes the case's own sub-step).
 pub const SUBSTEP_DEG: f64 = 1.0;
 /// Net flow per cycle at which the balance is closed, relative to the flow out
 /// over the cycle [-]: the march's own periodicity (the pack's stored mass after
@@ -37,24 +41,46 @@ pub struct Trapped {
     pub trials: usize,
 }
 
+/// What the trapped charge's balance depends on besides its BDC pressure.
+pub struct Spring<'a> {
+    /// The ring pack.
+    pub pack: &'a RingPack,
+    /// The engine.
+    pub geom: &'a Geometry,
+    /// Crank speed [rad/s].
+    pub omega: f64,
+    /// Crankcase pressure [Pa].
+    pub crankcase_pa: f64,
+    /// Polytropic index of the charge [-].
+    pub index: f64,
+    /// Viscosity of the oil on the groove flanks [Pa s].
+    pub flank_eta: f64,
+    /// The ring's liner friction at a crank angle [N/m, + toward the head].
+    pub friction: &'a dyn Fn(f64) -> f64,
+    /// Gas sub-step of the march [deg].
+    pub substep_deg: f64,
+}
+
 /// Net mass out of the cylinder over one cycle, and the outflow alone [kg], for
 /// a gas spring at BDC pressure `p_bdc`.
-fn net_outflow(
-    pack: &RingPack,
-    geom: &Geometry,
-    omega: f64,
-    crankcase_pa: f64,
-    index: f64,
-    flank_eta: f64,
-    p_bdc: f64,
-) -> (f64, f64) {
+fn net_outflow(spring: &Spring, p_bdc: f64) -> (f64, f64) {
+    let Spring {
+        pack,
+        geom,
+        omega,
+        crankcase_pa,
+        index,
+        flank_eta,
+        friction,
+        substep_deg,
+    } = *spring;
     let Ok(trace) = gas_spring(geom, p_bdc, index, 1.0) else {
         return (f64::NAN, f64::NAN);
     };
     let model = GasStep::new(*pack);
     let mut st = GasState::uniform(crankcase_pa);
     let cycle = geom.strokes.cycle_deg();
-    let n = (cycle / SUBSTEP_DEG).round() as usize;
+    let n = (cycle / substep_deg).round().max(1.0) as usize;
     let (mut net, mut out) = (0.0, 0.0);
     for c in 0..WARM_UP_CYCLES {
         for k in 0..n {
@@ -68,9 +94,9 @@ fn net_outflow(
                     omega,
                     crank_deg: (a, b),
                     crankcase_pa,
-                    friction_n_per_m: 0.0,
+                    friction_n_per_m: friction(0.5 * (a + b)),
                     flank_oil_viscosity_pa_s: flank_eta,
-                    max_substep_deg: SUBSTEP_DEG,
+                    max_substep_deg: substep_deg,
                 },
             );
             if c + 1 == WARM_UP_CYCLES {
@@ -83,19 +109,11 @@ fn net_outflow(
 }
 
 /// The trapped charge's BDC pressure at which the pack passes no net gas over a
-/// cycle, for an engine at `omega` [rad/s] with crankcase pressure `crankcase_pa`,
-/// a gas spring of polytropic index `index`, flank oil of viscosity `flank_eta`
-/// [Pa s]. Error when no bracket is found between 1 kPa and 10 crankcase
+/// cycle of `spring`. Error when no bracket is found between 1 kPa and 10 crankcase
 /// pressures, or the search does not close.
-pub fn equilibrium(
-    pack: &RingPack,
-    geom: &Geometry,
-    omega: f64,
-    crankcase_pa: f64,
-    index: f64,
-    flank_eta: f64,
-) -> Result<Trapped, String> {
-    let f = |y: f64| net_outflow(pack, geom, omega, crankcase_pa, index, flank_eta, y.exp());
+pub fn equilibrium(spring: &Spring) -> Result<Trapped, String> {
+    let crankcase_pa = spring.crankcase_pa;
+    let f = |y: f64| net_outflow(spring, y.exp());
     let mut trials = 0;
     // Bracket on y = ln p_BDC: start at the crankcase pressure over the spring's
     // mean compression.
