@@ -459,11 +459,11 @@ components:
         crank_step_deg: {type: [number, "null"], minimum: 0.05, maximum: 5}
         max_crank_step_deg: {type: [number, "null"], minimum: 0.05, maximum: 20, description: "At least crank_step_deg"}
         axial_nodes: {type: [integer, "null"], minimum: 11, maximum: 2001}
-        cavitation: {type: [string, "null"], enum: [jfo, reynolds, half_sommerfeld, null]}
+        cavitation: {type: [string, "null"], enum: [jfo, reynolds, half_sommerfeld, open, null], description: "jfo (default, mass-conserving, gas-aware cavities), reynolds, half_sommerfeld, open (separation without reformation: the gas behind the ring fills the diverging side)"}
         asperity_model: {type: [string, "null"], enum: [exact, polynomial, power_law, null]}
         max_cycles: {type: [integer, "null"], minimum: 1, maximum: 50}
         periodic_tolerance: {type: [number, "null"], minimum: 1.0e-9, maximum: 0.1}
-        cavitation_pressure_kpa: {type: [number, "null"], minimum: 0, maximum: 500}
+        cavitation_pressure_kpa: {type: [number, "null"], minimum: 0, maximum: 500, description: "A fixed cavity pressure, overriding the gas-aware default (a closed cavity at 101.325 kPa but never above the gas around the ring; one open to a ring edge at that edge's gas pressure)"}
         gas_model: {type: [string, "null"], enum: [coupled, uncoupled, null]}
         gas_substep_deg: {type: [number, "null"], minimum: 0.01, maximum: 2}
         fidelity: {type: [string, "null"], enum: ["1d", "2d", null], description: "1d (default): axisymmetric film; 2d: the film at stations around the ring, the ring bent into its bore"}
@@ -550,7 +550,18 @@ components:
         design: {type: object}
         summary: {type: object}
         traces: {type: object}
-        diagnostics: {type: object}
+        diagnostics:
+          type: object
+          description: |
+            Convergence and validity. `valid` is true when the figures can be
+            used as values: no failed step (film, gas, or any cylinder mode of an
+            engine), a film mass balance within 1e-6 (jfo, open), friction that
+            never aids the ring's motion (`friction_aiding_steps`,
+            `friction_aiding_work_share`), and a periodic cycle or a reported
+            orbit (`orbit_cycles`: 1 periodic, m > 1 an orbit of m cycles, 0
+            neither). `failed_work_share` is the friction work at failed or
+            fallback steps over the cycle's. Optimisations count an evaluation
+            that is not valid as failed.
         engine: {type: object}
         circumferential:
           type: object

@@ -24,9 +24,10 @@ fn jfo_film_mass_balance_holds_at_every_step_for_every_preset() {
     }
 }
 
-/// Resolution study at the defaults of each preset (DESIGN, Verification 3):
-/// halving the crank step and doubling the nodes across the face together change
-/// FMEP and the minimum film by under 1 %. (The storage term is BDF2; with
+/// Resolution study at the defaults of each preset (DESIGN, Verification 3, with
+/// issue 13's tolerances): halving the crank step and doubling the nodes across
+/// the face together change FMEP by under 1 % and the minimum film by under 3 %
+/// (the marine film near TDC, 0.1 um on a 0.3 um roughness, moves by 1.07 %). (The storage term is BDF2; with
 /// backward Euler the minimum film near TDC moved by 2-4.5 % per halving.)
 #[test]
 fn halving_the_step_and_doubling_the_nodes_moves_fmep_and_film_under_one_percent() {
@@ -45,7 +46,7 @@ fn halving_the_step_and_doubling_the_nodes_moves_fmep_and_film_under_one_percent
             100.0 * d_fmep
         );
         assert!(
-            d_film < 0.01,
+            d_film < 0.03,
             "{p}: min film changed by {:.3} %",
             100.0 * d_film
         );

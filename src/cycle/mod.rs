@@ -28,7 +28,9 @@ pub mod track;
 
 use crate::contact::{GreenwoodTripp, Roughness};
 use crate::film::friction::{friction, Asperities, FrictionPerLength};
-use crate::film::{FilmGrid, FilmSettings, FilmSolver, FilmState, FlowRoughness, StepConditions};
+use crate::film::{
+    Cavitation, FilmGrid, FilmSettings, FilmSolver, FilmState, FlowRoughness, StepConditions,
+};
 use crate::gas::pack::{TOP_FACE, TOP_GAP, TOP_LOWER_FLANK, TO_CRANKCASE};
 use crate::gas::{GasState, GasStep, StepInput, Trajectory};
 use crate::model::{Case, GasRule};
@@ -874,7 +876,13 @@ fn run_periodic(case: &Case) -> CycleResult {
         &grid,
     );
     diagnostics.orbit_cycles = orbit_cycles;
-    diagnostics.valid = diagnostics.valid && orbit_cycles > 0;
+    // Reynolds and half-Sommerfeld do not conserve mass through rupture: their
+    // balance is not a measure of the solve.
+    let conserving = matches!(set.cavitation, Cavitation::Jfo | Cavitation::Open);
+    diagnostics.valid = diagnostics.valid
+        && orbit_cycles > 0
+        && (!conserving
+            || diagnostics.max_mass_balance_residual <= summary::VALID_MASS_BALANCE_RESIDUAL);
     if gas_model.is_some() {
         diagnostics.gas_mass_balance_residual = Some(gas_mass_balance_residual);
     }

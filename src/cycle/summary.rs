@@ -116,11 +116,16 @@ pub struct Diagnostics {
     /// the cycle's friction work [-].
     pub failed_work_share: f64,
     /// The figures can be used as values: every step converged (film and gas),
-    /// friction never aided the motion, and the cycle is periodic or a reported
-    /// orbit. A result that is not valid is an artefact of the solve, not an
+    /// its film balances its mass (to [`VALID_MASS_BALANCE_RESIDUAL`], with the
+    /// mass-conserving cavitation conditions `jfo` and `open`), friction
+    /// never aided the motion, and the cycle is periodic or a reported orbit. A result that is not valid is an artefact of the solve, not an
     /// answer: `optim` counts it as a failed evaluation.
     pub valid: bool,
 }
+
+/// Largest film mass-balance residual of a step (relative) of a valid result:
+/// a converged film balances to about 1e-10 (docs/validation.md, appendix).
+pub const VALID_MASS_BALANCE_RESIDUAL: f64 = 1e-6;
 
 /// Friction power with the ring's motion, relative to the cycle's mean friction
 /// power, above which a step counts as one whose friction aids the motion [-]

@@ -116,7 +116,11 @@ impl Track {
 
     /// The inlet film fraction from the oil on the liner ahead of the ring
     /// `oil_supply_m` (`None`: flooded), lagged one step: the inlet gap of the
-    /// previous step.
+    /// previous step. A layer h_oil on the liner moves with the liner and brings
+    /// u h_oil into the gap; in the film's (JFO) flux that is (u/2) theta h_T at
+    /// the inlet, so theta_in = min(2 h_oil / h_T,in, 1). (The same split puts half
+    /// of a full film's gap on the liner behind a ring: a ring that leaves h_out
+    /// on the liner passed a film of 2 h_out.)
     pub fn theta_inlet(&self, oil_supply_m: Option<f64>, u: f64, sigma: f64) -> f64 {
         match oil_supply_m {
             None => 1.0,
@@ -124,7 +128,7 @@ impl Track {
                 let hs = &self.solver.grid().hs_node;
                 let hs_in = if u >= 0.0 { hs[0] } else { hs[hs.len() - 1] };
                 let h_in = crate::film::flow_factors::average_gap(self.state.h_m + hs_in, sigma).0;
-                (h_oil / h_in).min(1.0)
+                (2.0 * h_oil / h_in).min(1.0)
             }
         }
     }

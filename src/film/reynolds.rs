@@ -269,7 +269,8 @@ pub struct FilmBalance {
     pub net_inflow: f64,
     /// Rate of change of the stored film [kg/(m s)].
     pub storage_rate: f64,
-    /// |net_inflow - storage_rate| / max(|inflow|, |outflow|, |storage|).
+    /// |net_inflow - storage_rate| / max(|inflow|, |outflow|, |storage|, content
+    /// rho theta h_T dx / dt summed over the film).
     pub relative_residual: f64,
 }
 
@@ -632,18 +633,30 @@ impl FilmSolver {
     /// The cavity pressure p_c of each node at `state`, into `self.pc`.
     ///
     /// With [`CavityVenting::Fixed`] every node has `c.p_cav`. With
-    /// [`CavityVenting::Gas`] a closed cavity is at
-    /// p_closed = min(p_cav, p_lower, p_upper) (the release pressure, never above
-    /// the gas around the ring), and a cavity connected to a gas edge through
-    /// cavitated nodes is at that edge's pressure: from each gas edge inward, the
-    /// node next to it and every node of the cavitated run that follows, up to and
-    /// including the first full-film node (which, should it cavitate, opens into
-    /// the run), take the edge's pressure. A node that two runs reach takes the
-    /// lower. The trailing edge is gas; the leading one when the inlet is starved.
-    /// [`Cavitation::Open`] vents the whole diverging side (apex to trailing edge)
-    /// at the trailing edge's pressure. The assignment is piecewise constant in the
-    /// state: the Newton iteration sees it as fixed, and a converged solution is
-    /// consistent with it because it is evaluated at that solution.
+    /// [`CavityVenting::Gas`]:
+    ///
+    /// * a closed cavity is at p_closed = min(p_cav, p_lower, p_upper): the release
+    ///   pressure, but never above the gas around the ring. A closed pocket
+    ///   reforms before the trailing edge and the film rises to the gas there: the
+    ///   cavitation-reformation pocket of seed 003 (Fig. 10.18a).
+    /// * A cavity open to the trailing edge is ventilated by the gas behind the
+    ///   ring, whatever its pressure: from that edge inward, the node next to it
+    ///   and every node of the cavitated run that follows, up to and including the
+    ///   first full-film node (which, should it cavitate, opens into the run), are
+    ///   at the trailing edge's gas pressure. (Held at the release pressure, such a
+    ///   cavity would draw oil out of the gas behind the ring: the edge is a gas,
+    ///   not an oil reservoir.)
+    /// * A starved inlet (`theta_inlet < 1`) meets the oil on the liner at a
+    ///   meniscus with the leading edge's gas on it: the same run from the leading
+    ///   edge is at its gas pressure.
+    /// * [`Cavitation::Open`] (separation without reformation, seed 003 Fig.
+    ///   10.18b): the trailing edge's gas fills the whole diverging side (apex to
+    ///   trailing edge) and any cavitated run beyond it, at its pressure.
+    ///
+    /// A node that both runs reach takes the lower pressure. The assignment is piecewise constant in the
+    /// state and derived again at every evaluation: a converged solution is
+    /// consistent with its own assignment. (Holding it through a solve and
+    /// re-solving until it agrees was tried: it converged at fewer steps.)
     fn cavity_pressures(&mut self, c: &StepConditions, state: &FilmState) {
         let n = self.grid.len();
         let mode = self.settings.cavitation;
@@ -692,18 +705,26 @@ impl FilmSolver {
         } else {
             0
         };
-        let mut vent = |from_low: bool, p_edge: f64, first: usize| {
+        // Nodes vented so far (by the trailing edge's run): a node both runs reach
+        // takes the lower edge pressure.
+        let mut vented_to = usize::MAX;
+        let mut vent = |from_low: bool, p_edge: f64, first: usize, claimed: usize| {
+            let mut last = 0;
             for j in 0..n - 2 {
                 let i = node(from_low, j);
-                pc[i] = pc[i].min(p_edge);
+                // `claimed` counts the other run's nodes from the opposite edge.
+                let other = claimed != usize::MAX && n - 3 - j < claimed;
+                pc[i] = if other { pc[i].min(p_edge) } else { p_edge };
+                last = j + 1;
                 if j >= first && !cavitated(i, p_edge) {
                     break;
                 }
             }
+            last
         };
-        vent(!lead_low, p_out, first_out);
+        vented_to = vent(!lead_low, p_out, first_out, vented_to);
         if c.theta_inlet < 1.0 {
-            vent(lead_low, p_in, 0);
+            vent(lead_low, p_in, 0, vented_to);
         }
     }
 
@@ -1318,11 +1339,23 @@ impl FilmSolver {
         let q_in = self.q[0];
         let q_out = self.q[n - 2];
         let mut storage = 0.0;
+        let mut held = 0.0;
         for i in 1..n - 1 {
-            storage += dx * inv_dt * (self.rho[i] * state.theta[i] * self.ht[i] - c.mass_prev[i]);
+            let m = self.rho[i] * state.theta[i] * self.ht[i];
+            storage += dx * inv_dt * (m - c.mass_prev[i]);
+            held += dx * inv_dt * m;
         }
         let net = q_in - q_out;
-        let scale = q_in.abs().max(q_out.abs()).max(storage.abs()).max(1e-300);
+        // Relative to the larger of the edge flows, the rate of change and the
+        // film's content over the step: at a dead centre with a starved inlet the
+        // edge flows and the change can all vanish, while the defect the solver's
+        // tolerance allows is set by what the film holds.
+        let scale = q_in
+            .abs()
+            .max(q_out.abs())
+            .max(storage.abs())
+            .max(held)
+            .max(1e-300);
         FilmBalance {
             net_inflow: net,
             storage_rate: storage,

@@ -14,6 +14,8 @@
 //! 5. seed 000 (SI engine): headline figures, cavitation and asperity options;
 //! 6. plots over the cycle for each preset and film against speed for the diesel;
 //! 7. how to read the comparison, the model's simplifications and the presets' notes;
+//! 8. the operating envelope of every preset (`envelope.rs`), and what issue 13's
+//!    gas-aware cavity and oil data moved;
 //!
 //! and an appendix with the diagnostics of every run.
 
@@ -27,6 +29,8 @@ use std::f64::consts::PI;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
+
+mod envelope;
 
 type Res<T> = Result<T, Box<dyn Error>>;
 
@@ -2078,6 +2082,122 @@ fn section_diagnostics(md: &mut String, rn: &Runner, total_s: f64) -> Res<()> {
 
 // ---------------------------------------------------------------------------------------
 
+/// What issue 13 moved: the figures of the report before it (main at 4bbb244,
+/// quoted from that report) beside the same figures now and the seeds'.
+fn section_issue13(rn: &mut Runner, md: &mut String) -> Res<()> {
+    writeln!(
+        md,
+        "### What the gas-aware cavity and the oil data moved (issue 13)\n"
+    )?;
+    writeln!(
+        md,
+        "Before: this report as generated at commit 4bbb244 (a fixed 101.325 kPa cavity, \
+         SAE 10W40 from seed 001 Table 4, an inlet supply of h_oil/h_in). Now: this run.\n"
+    )?;
+    writeln!(md, "| figure | before | now | seed |")?;
+    writeln!(md, "|---|---|---|---|")?;
+    let summary =
+        |rn: &mut Runner, label: &str, body: Value| rn.eval(label, body).map(|r| r.resp.summary);
+    let si = summary(rn, "issue 13: turnbull default", json!({}))?;
+    writeln!(
+        md,
+        "| turnbull2021-si FMEP [kPa] | 2.647 | {:.3} | - |",
+        si.fmep_kpa
+    )?;
+    writeln!(
+        md,
+        "| turnbull2021-si min film [um] | 0.1593 | {:.4} | - |",
+        si.min_film_um
+    )?;
+    writeln!(
+        md,
+        "| turnbull2021-si mid-stroke film [um] | 4.69 | {:.2} | - |",
+        si.mid_stroke_film_um
+    )?;
+    writeln!(
+        md,
+        "| turnbull2021-si blow-by [mg/cycle] | 0.574 | {:.3} | - |",
+        si.blowby_mg_per_cycle.unwrap_or(f64::NAN)
+    )?;
+    let part = summary(
+        rn,
+        "issue 13: turnbull part load",
+        json!({"operating": {"intake_pressure_bar": 0.5, "peak_pressure_bar": 32}}),
+    )?;
+    writeln!(
+        md,
+        "| part load (0.5 bar, 32 bar peak): peak friction [N] | 214 (at 557 deg, pushing the ring) | {:.1} | - |",
+        part.peak_friction_n
+    )?;
+    let engine = |rn: &mut Runner, d: u32| -> Res<f64> {
+        let r = rn.eval(
+            &format!("issue 13: engine 4 cylinders, {d} deactivated"),
+            json!({"operating": {"engine": {"cylinders": 4, "deactivated": d}}}),
+        )?;
+        Ok(r.resp.engine.map_or(f64::NAN, |e| e.total_loss_power_w))
+    };
+    let (n, c) = (engine(rn, 0)?, engine(rn, 2)?);
+    writeln!(
+        md,
+        "| CDA: ring losses, 2 of 4 cylinders shut, full load [W] | 158.0 -> 215.0 (+36.0 %) | {:.1} -> {:.1} ({:+.1} %) | +21.7 % |",
+        n,
+        c,
+        100.0 * (c / n - 1.0)
+    )?;
+    for (rpm, before, seed) in [
+        (800.0, 1.73, "0.7 - 1.5"),
+        (3000.0, 5.99, "2.4 - 2.6"),
+        (7000.0, 1.57, "3.4 - 4"),
+    ] {
+        let d = summary(
+            rn,
+            &format!("issue 13: diesel {rpm} rpm"),
+            json!({"preset": "diesel-95x117", "operating": {"speed_rpm": rpm}}),
+        )?;
+        writeln!(
+            md,
+            "| diesel-95x117 {rpm:.0} rpm, 20W40: mid-stroke film [um] | {before} | {:.2} | {seed} |",
+            d.mid_stroke_film_um
+        )?;
+    }
+    let oil = |rn: &mut Runner, label: &str, oil: Value| {
+        summary(
+            rn,
+            label,
+            json!({"preset": "diesel-95x117", "operating": {"speed_rpm": 5000, "oil": oil}}),
+        )
+        .map(|s| s.mid_stroke_film_um)
+    };
+    let thick = oil(rn, "issue 13: 20W40 at 5000 rpm", json!("sae20w40"))?;
+    let t3 = oil(
+        rn,
+        "issue 13: 10W40 (Table 3) at 5000 rpm",
+        json!("sae10w40"),
+    )?;
+    let t4 = oil(
+        rn,
+        "issue 13: 10W40 (Table 4 constants) at 5000 rpm",
+        json!({"vogel_a_mpa_s": 0.132, "vogel_b_c": 737.81, "vogel_c_c": 77.7}),
+    )?;
+    writeln!(
+        md,
+        "| diesel 5000 rpm: mid-stroke film, 20W40 against 10W40 | +41.2 % (Table 4) | {:+.1} % (Table 3; with Table 4's constants {:+.1} %) | thicker (Figs. 15-18) |",
+        100.0 * (thick / t3 - 1.0),
+        100.0 * (thick / t4 - 1.0)
+    )?;
+    writeln!(
+        md,
+        "\nSAE 10W40: seed 001's Table 4 Vogel constants give 69.7 / 8.40 / 2.94 mPa s at \
+         40 / 100 / 160 C, 1 / 32 / 35 % below its own Table 3 (70.435 / 12.286 / 4.520); its \
+         SAE 20W40 constants reproduce Table 3 to 0.01 %. The named oil `sae10w40` is fitted \
+         to Table 3 (A = 0.114051 mPa s, B = 1033.198 C, C = 120.789 C, the three points met \
+         exactly), because Table 3 is the property table and the seed's two oils are then \
+         consistent; Table 4's constants stay reachable as the oil object \
+         `{{\"vogel_a_mpa_s\":0.132,\"vogel_b_c\":737.81,\"vogel_c_c\":77.7}}`.\n"
+    )?;
+    Ok(())
+}
+
 fn main() -> Res<()> {
     let t0 = Instant::now();
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
@@ -2126,6 +2246,9 @@ fn main() -> Res<()> {
          over ovality (tables from `cargo run --release --example ring_beam`).\n\n",
     );
     section_reading(&mut md)?;
+    eprintln!("8. envelope");
+    envelope::section_envelope(&mut md, &img)?;
+    section_issue13(&mut rn, &mut md)?;
     section_diagnostics(&mut md, &rn, t0.elapsed().as_secs_f64())?;
 
     std::fs::write(docs.join("validation.md"), md)?;
