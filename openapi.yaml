@@ -418,7 +418,8 @@ components:
         motored_pressure_trace: {$ref: "#/components/schemas/Trace"}
         peak_pressure_bar: {type: [number, "null"], minimum: 2, maximum: 400}
         intake_pressure_bar: {type: [number, "null"], minimum: 0.2, maximum: 10}
-        oil_supply_um: {type: [number, "null"], minimum: 0.01, maximum: 1000, description: "Oil film ahead of the ring [um]; absent: flooded"}
+        oil_supply_um: {type: [number, "null"], minimum: 0.01, maximum: 1000, description: "Oil layer on the liner ahead of the ring [um] (it brings u h_oil into the gap; the leading edge's gas acts on its meniscus); absent: fully flooded"}
+        liner_oil: {type: [string, "null"], enum: [uniform, tracked, null], description: "With oil_supply_um: uniform (default, the layer on every stroke) or tracked (the layer on the downstrokes; on the upstrokes what the ring left itself, per liner position)"}
         below_ring_pressure_fraction: {type: [number, "null"], minimum: 0, maximum: 1}
         crankcase_pressure_bar: {type: [number, "null"], minimum: 0.3, maximum: 10}
         below_ring_pressure_trace: {$ref: "#/components/schemas/Trace"}

@@ -192,6 +192,9 @@ pub struct Case {
     pub gas: GasRule,
     /// Oil film available on the liner ahead of the ring [m]; `None` = flooded.
     pub oil_supply_m: Option<f64>,
+    /// With `oil_supply_m`: the liner's oil tracked along the stroke
+    /// ([`crate::cycle::liner_oil`]); else the supply met on every stroke.
+    pub liner_oil_tracked: bool,
     /// Numerical settings.
     pub solver: SolverSettings,
     /// Emissions (spark ignition only).

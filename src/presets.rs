@@ -520,7 +520,7 @@ pub fn diesel_95x117() -> Preset {
         cda: None,
         notes: &[
             "Ring pack for the gas model: seed 001 names the chambers and throttles (assumptions 4-7) and the ring temperatures and expansion (Table 2: top ring 200 C, 1.15e-5 1/K) but no dimensions; lands 12 / 6 / 5 mm high with hot clearances 0.35 / 0.20 / 0.20 mm, 60 / 50 um side clearances, a 2 x 4 mm second ring with a 0.50 mm running gap, an oil ring with a 0.40 mm running gap, piston at 250 C: typical of a 95 mm diesel piston.",
-            "Bore, stroke and speed range (800-7000 rpm): Table 1; liner and ring moduli and roughness: Table 2; Vogel constants: Table 4; density: Table 3.",
+            "Bore, stroke and speed range (800-7000 rpm): Table 1; liner and ring moduli and roughness: Table 2; Vogel constants: Table 4 for SAE 20W40, SAE 10W40 fitted to Table 3 (A 0.114051 mPa s, B 1033.198 C, C 120.789 C: Table 4's 10W40 constants are 32-35 % below Table 3 at 100-160 C, its 20W40 ones agree with Table 3 to 0.01 %; Table 4's stay reachable as the oil object {vogel_a_mpa_s: 0.132, vogel_b_c: 737.81, vogel_c_c: 77.7}); density: Table 3.",
             "Connecting rod 200 mm: not in the seed (rod/crank ratio 3.4 assumed).",
             "Ring 2.5 x 4.4 mm (24.6 g in steel, below the 30.6 g top-ring mass of Table 2, which includes a keystone section we do not model); tension 30 N and crown 20 um assumed.",
             "Cylinder pressure: seed 001 Fig. 4 gives curves without numbers; a single-zone Wiebe model at 120 bar peak, compression ratio 17.5, assumed.",

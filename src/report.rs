@@ -177,6 +177,33 @@ pub struct DiagnosticsOut {
     /// cylinder mode of an engine), friction that never aids the motion, a
     /// periodic cycle or a reported orbit.
     pub valid: bool,
+    /// With `operating.oil_supply_um`: the oil on the liner over the last cycle
+    /// (whole ring).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub liner_oil: Option<LinerOilOut>,
+}
+
+/// The oil the ring met, took and left over the last cycle, whole ring
+/// (src/cycle/liner_oil.rs).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LinerOilOut {
+    /// Laid on the liner by the downstrokes [mg/cycle].
+    pub laid_mg_per_cycle: f64,
+    /// Met: the rings' supply on the downstrokes, its own oil on the upstrokes
+    /// [mg/cycle].
+    pub met_mg_per_cycle: f64,
+    /// Taken into the film [mg/cycle].
+    pub taken_mg_per_cycle: f64,
+    /// Let out of the film's trailing edge [mg/cycle].
+    pub left_mg_per_cycle: f64,
+    /// Pushed ahead of the ring to TDC, onto the top land [mg/cycle].
+    pub to_top_land_mg_per_cycle: f64,
+    /// Passed to the rings below [mg/cycle].
+    pub to_rings_below_mg_per_cycle: f64,
+    /// |laid - met on the liner - change of the liner's oil| / laid [-].
+    pub liner_residual: f64,
+    /// |taken - left| / taken [-].
+    pub ring_residual: f64,
 }
 
 /// The response.
@@ -437,6 +464,19 @@ pub fn response(r: &Resolved, out: &CycleResult, wall_ms: f64) -> EvalResponse {
             friction_aiding_work_share: d.friction_aiding_work_share,
             failed_work_share: d.failed_work_share,
             valid: d.valid,
+            liner_oil: d.liner_oil.map(|l| {
+                let mg = 1e6 * r.case.ring.face_length(r.case.geometry.bore_m);
+                LinerOilOut {
+                    laid_mg_per_cycle: l.laid_kg_per_m * mg,
+                    met_mg_per_cycle: l.met_kg_per_m * mg,
+                    taken_mg_per_cycle: l.taken_kg_per_m * mg,
+                    left_mg_per_cycle: l.left_kg_per_m * mg,
+                    to_top_land_mg_per_cycle: l.to_top_land_kg_per_m * mg,
+                    to_rings_below_mg_per_cycle: l.to_rings_below_kg_per_m * mg,
+                    liner_residual: l.liner_residual,
+                    ring_residual: l.ring_residual,
+                }
+            }),
         },
         engine: None,
         circumferential: out

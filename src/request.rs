@@ -164,6 +164,10 @@ pub struct OperatingInput {
     pub intake_pressure_bar: Option<f64>,
     /// Oil film on the liner ahead of the ring [um]; absent = fully flooded.
     pub oil_supply_um: Option<f64>,
+    /// With `oil_supply_um`: `uniform` (default: the ring meets that layer on
+    /// every stroke) or `tracked` (it meets it on the downstrokes, and on the
+    /// upstrokes what it left itself, per liner position).
+    pub liner_oil: Option<LinerOilInput>,
     /// Uncoupled gas rule: fraction of the cylinder pressure's excess over the
     /// crankcase that acts below the ring [-].
     pub below_ring_pressure_fraction: Option<f64>,
@@ -307,6 +311,16 @@ pub enum GasModelInput {
     Coupled,
     /// The uncoupled pressure rule.
     Uncoupled,
+}
+
+/// How the oil on the liner is given.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LinerOilInput {
+    /// The supply layer on every stroke.
+    Uniform,
+    /// The supply on the downstrokes, the ring's own oil on the upstrokes.
+    Tracked,
 }
 
 /// Cavitation option names.
@@ -724,6 +738,19 @@ fn resolve_with(req: &EvalRequest, build_table: bool) -> Result<Resolved, InputE
         None => None,
         Some(v) => Some(check("operating.oil_supply_um", v, 0.01, 1000.0, "um")? * 1e-6),
     };
+    let liner_oil_tracked = match (op.liner_oil, oil_supply_m) {
+        (Some(LinerOilInput::Tracked), None) => {
+            return Err(InputError::other(
+                "operating.liner_oil",
+                Some("\"tracked\"".into()),
+                "uniform, or tracked with operating.oil_supply_um",
+                "a tracked liner needs the oil the rings below leave: operating.oil_supply_um"
+                    .into(),
+            ))
+        }
+        (Some(LinerOilInput::Tracked), Some(_)) => true,
+        _ => false,
+    };
     let crankcase = check(
         "operating.crankcase_pressure_bar",
         op.crankcase_pressure_bar
@@ -1007,6 +1034,7 @@ fn resolve_with(req: &EvalRequest, build_table: bool) -> Result<Resolved, InputE
                     },
                 },
                 oil_supply_m,
+                liner_oil_tracked,
                 solver,
                 emissions,
                 circumferential,

@@ -138,3 +138,30 @@ fn open_cavitation_runs_and_carries_the_outlet_gas() {
     assert!(open.diagnostics.valid, "{:?}", open.diagnostics);
     assert!(open.summary.mid_stroke_film_um >= (1.0 - 1e-9) * jfo.summary.mid_stroke_film_um);
 }
+
+#[test]
+fn the_tracked_liner_conserves_its_oil() {
+    // With operating.liner_oil = tracked the ring meets the rings' supply on the
+    // downstrokes and, on the upstrokes, what it left itself per liner position:
+    // what the downstrokes lay the upstrokes meet, to round-off. (On the diesel
+    // the tracked run diverges: a flooded inlet draws more than the liner holds;
+    // docs/validation.md section 8.)
+    for preset in ["turnbull2021-si", "wolff-marine-2s"] {
+        let r = run(&format!(
+            r#"{{"preset":"{preset}","operating":{{"oil_supply_um":2,"liner_oil":"tracked"}}}}"#
+        ));
+        let l = r.diagnostics.liner_oil.expect("a tracked liner's balance");
+        assert!(l.laid_mg_per_cycle > 0.0, "{preset}: {l:?}");
+        assert!(l.liner_residual < 1e-8, "{preset}: {l:?}");
+        if preset == "wolff-marine-2s" {
+            // A valid run: the film gives back what it takes over the cycle, to
+            // its time discretisation. (The tracked SI run is not valid yet:
+            // docs/validation.md section 8.)
+            assert!(r.diagnostics.valid, "{:?}", r.diagnostics);
+            assert!(l.ring_residual < 1e-3, "{preset}: {l:?}");
+        }
+    }
+    // A tracked liner needs the supply.
+    let e = evaluate(r#"{"operating":{"liner_oil":"tracked"}}"#, &|| 0.0).unwrap_err();
+    assert_eq!(e.field, "operating.liner_oil");
+}

@@ -103,13 +103,13 @@ fn judge(p: &Point) -> Outcome {
             (f64::NAN, f64::NAN)
         }
     };
-    if !(fmep_change.abs() <= FMEP_TOLERANCE) {
+    if fmep_change.is_nan() || fmep_change.abs() > FMEP_TOLERANCE {
         causes.push(format!(
             "FMEP moves {:+.2} % on the refined grid",
             100.0 * fmep_change
         ));
     }
-    if !(film_change.abs() <= FILM_TOLERANCE) {
+    if film_change.is_nan() || film_change.abs() > FILM_TOLERANCE {
         causes.push(format!(
             "min film moves {:+.2} % on the refined grid",
             100.0 * film_change
@@ -139,7 +139,10 @@ fn si_points() -> Vec<Point> {
         ("cda_deactivated", "cda_deactivated"),
     ] {
         for speed in (1..=7).map(|k| 1000.0 * k as f64) {
-            for k in 3..=10 {
+            // The shut cylinder holds what the pack leaves it, whatever the
+            // throttle: one point per speed.
+            let lowest = if mode == "cda_deactivated" { 10 } else { 3 };
+            for k in lowest..=10 {
                 let intake = 0.1 * k as f64;
                 // Part load by the throttle: the peak pressure scales with the
                 // charge (65 bar at 1 bar, the preset's full load).
@@ -337,7 +340,7 @@ fn preset_map(
         for (p, o) in listed {
             writeln!(
                 md,
-                "| {} | {:.0} | {} | {:.3} | {:.4} | {} |",
+                "| {} | {:.0} | {:.2} | {:.3} | {:.4} | {} |",
                 p.panel,
                 p.speed,
                 p.y,
@@ -372,7 +375,8 @@ pub fn section_envelope(md: &mut String, img: &Path) -> Res<()> {
         (
             "turnbull2021-si",
             "1000-7000 rpm, intake 0.3-1.0 bar (peak pressure 65 bar times the intake \
-             pressure: part load by the throttle), each cylinder mode",
+             pressure: part load by the throttle), each cylinder mode (the deactivated \
+             cylinder's trapped charge does not depend on the throttle: one point per speed)",
             "intake [bar]",
             si_points(),
         ),

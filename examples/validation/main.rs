@@ -667,7 +667,18 @@ fn section_diesel(rn: &mut Runner, md: &mut String) -> Res<Vec<FilmPoint>> {
             at_4000 = Some(s);
         }
         let collapsed = s.ring_collapsed_share.unwrap_or(0.0);
-        if collapsed > 0.0 || !run.resp.diagnostics.converged {
+        let d = &run.resp.diagnostics;
+        if collapsed == 0.0 && !d.converged {
+            notes.push(format!(
+                "- At {speed} rpm the run is not converged: {} failed steps ({:.1} % of the \
+                 friction work), periodicity residual {:.1e}; the figures are not valid \
+                 (section 8 lists the point with its cause).",
+                d.failed_steps,
+                100.0 * d.failed_work_share,
+                d.periodicity_residual
+            ));
+        }
+        if collapsed > 0.0 {
             let (b_lo, b_hi) = min_max_where(tr, &tr.back_pressure_bar, |_| true);
             // Do the integrals settle although the step pattern does not? Four more
             // cycles.
@@ -2185,6 +2196,76 @@ fn section_issue13(rn: &mut Runner, md: &mut String) -> Res<()> {
         100.0 * (thick / t3 - 1.0),
         100.0 * (thick / t4 - 1.0)
     )?;
+    writeln!(
+        md,
+        "\n#### Starvation in a fired engine (`operating.oil_supply_um`)\n\n\
+         The layer on the liner ahead of the ring, met on every stroke (`liner_oil` \
+         `uniform`), against the fully flooded inlet. Seed 003 (Sanda et al.): a starved \
+         compression ring's film is under half the flooded one, with much greater \
+         friction. Boundary work is the boundary share times the friction work.\n"
+    )?;
+    writeln!(
+        md,
+        "| preset | oil supply [um] | mid-stroke film [um] | min film [um] | FMEP [kPa] | boundary friction work [J/cycle] | valid |"
+    )?;
+    writeln!(md, "|---|---|---|---|---|---|---|")?;
+    for preset in ["turnbull2021-si", "diesel-95x117"] {
+        for supply in [None, Some(5.0), Some(2.0), Some(1.0), Some(0.5)] {
+            let body = match supply {
+                None => json!({"preset": preset}),
+                Some(h) => json!({"preset": preset, "operating": {"oil_supply_um": h}}),
+            };
+            let r = rn.eval(&format!("issue 13: {preset} oil supply {supply:?}"), body)?;
+            let (s, d) = (&r.resp.summary, &r.resp.diagnostics);
+            writeln!(
+                md,
+                "| {preset} | {} | {:.3} | {:.4} | {:.3} | {:.4} | {} |",
+                supply.map_or("flooded".to_string(), |h| format!("{h}")),
+                s.mid_stroke_film_um,
+                s.min_film_um,
+                s.fmep_kpa,
+                s.boundary_friction_share * s.friction_work_j_per_cycle,
+                yes_no(d.valid)
+            )?;
+        }
+    }
+    writeln!(
+        md,
+        "\n#### The tracked liner (`operating.liner_oil` `tracked`, 2 um)\n\n\
+         The ring meets the 2 um layer on the downstrokes and, on the upstrokes, what it left \
+         itself per liner position (src/cycle/liner_oil.rs). Laid on the liner = met there \
+         (the liner residual); taken into the film = let out over the cycle (the ring \
+         residual, to the time discretisation). On the SI and diesel presets the tracked run \
+         is not valid yet: at the upstroke's start the ring meets its own deposit near BDC \
+         through a flooded inlet, which draws more than the liner holds, and the film fails \
+         (listed; the next step of this work).\n"
+    )?;
+    writeln!(
+        md,
+        "| preset | laid [mg/cycle] | met [mg/cycle] | taken [mg/cycle] | left [mg/cycle] | to the top land [mg/cycle] | liner residual | ring residual | valid |"
+    )?;
+    writeln!(md, "|---|---|---|---|---|---|---|---|---|")?;
+    for preset in PRESETS {
+        let r = rn.eval(
+            &format!("issue 13: {preset} tracked liner 2 um"),
+            json!({"preset": preset, "operating": {"oil_supply_um": 2.0, "liner_oil": "tracked"}}),
+        )?;
+        let d = &r.resp.diagnostics;
+        if let Some(l) = d.liner_oil {
+            writeln!(
+                md,
+                "| {preset} | {:.2} | {:.2} | {:.2} | {:.2} | {:.3} | {:.1e} | {:.1e} | {} |",
+                l.laid_mg_per_cycle,
+                l.met_mg_per_cycle,
+                l.taken_mg_per_cycle,
+                l.left_mg_per_cycle,
+                l.to_top_land_mg_per_cycle,
+                l.liner_residual,
+                l.ring_residual,
+                yes_no(d.valid)
+            )?;
+        }
+    }
     writeln!(
         md,
         "\nSAE 10W40: seed 001's Table 4 Vogel constants give 69.7 / 8.40 / 2.94 mPa s at \

@@ -146,3 +146,22 @@ fn an_infeasible_drive_cycle_is_reported_not_hidden() {
     assert!(!b.feasible && b.max_violation > 0.05);
     assert_eq!(b.summary.len(), 2);
 }
+
+#[test]
+fn an_evaluation_that_is_not_valid_is_never_a_value() {
+    // One cycle cannot show itself periodic: every evaluation is not valid
+    // (diagnostics.valid false), so the optimiser must not report a design
+    // as an answer (issue 13).
+    let req = parse(
+        r#"{"variables":{"tension_n":{}},"objective":"fmep_kpa",
+            "solver":{"max_cycles":1},"max_evaluations":20}"#,
+    )
+    .unwrap();
+    match optimise(&req, |_, _| {}) {
+        Err(e) => assert!(e.message.contains("not valid"), "{e:?}"),
+        Ok(r) => {
+            assert_ne!(r.status, "converged", "{r:?}");
+            assert!(r.best.is_none(), "{r:?}");
+        }
+    }
+}

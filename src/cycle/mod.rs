@@ -21,6 +21,7 @@
 pub mod circumferential;
 pub mod crank_grid;
 pub mod gas_rule;
+pub mod liner_oil;
 pub mod load_balance;
 pub mod predictor;
 pub mod summary;
@@ -535,10 +536,27 @@ fn run_periodic(case: &Case) -> CycleResult {
         GasRule::Coupled { pack, .. } => pack.top.hot_gap_m * pack.land_clearance_m[0],
         GasRule::Uncoupled { .. } => f64::INFINITY,
     };
+    // A given oil supply, tracked: the liner's oil along the stroke (liner_oil).
+    if let (Some(h), true) = (case.oil_supply_m, case.liner_oil_tracked) {
+        let rho = case
+            .lubricant
+            .at_temperature(case.liner_temperature.at(0.0, stroke))
+            .density_atm();
+        for t in tracks.iter_mut() {
+            t.liner = Some(liner_oil::LinerOil::new(stroke, h, rho));
+        }
+    }
+    let mut liner_at_cycle_start = 0.0;
     while cycles < set.max_cycles.max(1) {
         if let (Some((g, _)), Some(st)) = (&gas_model, &gas_state) {
             gas_mass_at_cycle_start = st.stored_mass(g.pack());
         }
+        for t in tracks.iter_mut() {
+            if let Some(l) = &mut t.liner {
+                l.new_cycle();
+            }
+        }
+        liner_at_cycle_start = tracks[0].liner.as_ref().map_or(0.0, |l| l.on_cells());
         cycles += 1;
         for (k, rec) in steps.iter_mut().enumerate() {
             let crank = grid.crank_deg[k];
@@ -555,8 +573,13 @@ fn run_periodic(case: &Case) -> CycleResult {
             } else {
                 grid.crank_deg[k - 1]
             };
+            let s_before = geo.distance_from_tdc_m(crank_before);
             for (t, th) in tracks.iter().zip(theta_inlets.iter_mut()) {
-                *th = t.theta_inlet(case.oil_supply_m, u, sigma);
+                let supply = match &t.liner {
+                    Some(l) => Some(l.layer_ahead(s_before, s, oil.density_atm())),
+                    None => case.oil_supply_m,
+                };
+                *th = t.theta_inlet(supply, u, sigma);
             }
             let mut dt_eff = dt;
             for t in tracks.iter_mut() {
@@ -767,7 +790,7 @@ fn run_periodic(case: &Case) -> CycleResult {
             } else {
                 have_two_levels = true;
                 let balances = circumferential::map_distinct(&mut tracks, &rep, |j, t| {
-                    t.advance(&common, theta_inlets[j], dt)
+                    t.advance(&common, theta_inlets[j], dt, (s_before, s))
                 });
                 for j in 0..tracks.len() {
                     if rep[j] != j {
@@ -876,6 +899,22 @@ fn run_periodic(case: &Case) -> CycleResult {
         &grid,
     );
     diagnostics.orbit_cycles = orbit_cycles;
+    if let Some(l) = &tracks[0].liner {
+        // What the downstrokes laid on the liner against what the upstrokes met
+        // there, with the change of what the cells hold over the cycle.
+        let c = &l.cycle;
+        let held = l.on_cells() - liner_at_cycle_start;
+        diagnostics.liner_oil = Some(summary::LinerOilBalance {
+            laid_kg_per_m: c.laid,
+            met_kg_per_m: c.met_cells + c.met_supply,
+            taken_kg_per_m: c.taken,
+            left_kg_per_m: c.left,
+            to_top_land_kg_per_m: c.to_top_land,
+            to_rings_below_kg_per_m: c.to_rings_below,
+            liner_residual: (c.laid - c.met_cells - held).abs() / c.laid.abs().max(1e-300),
+            ring_residual: (c.taken - c.left).abs() / c.taken.abs().max(1e-300),
+        });
+    }
     // Reynolds and half-Sommerfeld do not conserve mass through rupture: their
     // balance is not a measure of the solve.
     let conserving = matches!(set.cavitation, Cavitation::Jfo | Cavitation::Open);

@@ -118,9 +118,37 @@ pub struct Diagnostics {
     /// The figures can be used as values: every step converged (film and gas),
     /// its film balances its mass (to [`VALID_MASS_BALANCE_RESIDUAL`], with the
     /// mass-conserving cavitation conditions `jfo` and `open`), friction
-    /// never aided the motion, and the cycle is periodic or a reported orbit. A result that is not valid is an artefact of the solve, not an
-    /// answer: `optim` counts it as a failed evaluation.
+    /// never aided the motion, and the cycle is periodic or a reported orbit. A
+    /// result that is not valid is an artefact of the solve, not an answer:
+    /// `optim` counts it as a failed evaluation.
     pub valid: bool,
+    /// With a given oil supply: the oil on the liner over the last cycle.
+    pub liner_oil: Option<LinerOilBalance>,
+}
+
+/// The oil the ring met, took and left over the last cycle
+/// ([`super::liner_oil`]), per unit circumference.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct LinerOilBalance {
+    /// Laid on the liner by the downstrokes [kg/m].
+    pub laid_kg_per_m: f64,
+    /// Met by the ring: the rings' supply on the downstrokes and its own oil on
+    /// the upstrokes [kg/m].
+    pub met_kg_per_m: f64,
+    /// Taken into the film [kg/m].
+    pub taken_kg_per_m: f64,
+    /// Let out of the film's trailing edge [kg/m].
+    pub left_kg_per_m: f64,
+    /// Pushed ahead of the ring to TDC, onto the top land [kg/m].
+    pub to_top_land_kg_per_m: f64,
+    /// Passed to the rings below (left on upstrokes, pushed to BDC) [kg/m].
+    pub to_rings_below_kg_per_m: f64,
+    /// |laid - met on the liner - change of the liner's oil| / laid: the liner
+    /// conserves the oil laid on it [-].
+    pub liner_residual: f64,
+    /// |taken - left| / taken: over a periodic cycle the film gives back what it
+    /// takes, to its time discretisation [-].
+    pub ring_residual: f64,
 }
 
 /// Largest film mass-balance residual of a step (relative) of a valid result:
@@ -245,6 +273,7 @@ pub fn diagnose(
         friction_aiding_work_share: share(aiding_work),
         failed_work_share: share(failed_work),
         valid: failed == 0 && aiding == 0 && work.is_finite(),
+        liner_oil: None,
         cycles,
         periodicity_residual,
         crank_step_deg: grid.dead_centre_step_deg,

@@ -28,6 +28,8 @@ pub struct Track {
     pub mass_prev2: Vec<f64>,
     /// History term M_hist of the current step [kg/m^2].
     pub mass_hist: Vec<f64>,
+    /// The oil on the liner this track meets and leaves (`None`: flooded).
+    pub liner: Option<super::liner_oil::LinerOil>,
     /// Viscosity at the nodes of the last solve [Pa s].
     pub eta_node: Vec<f64>,
     /// Cavity pressure at the nodes of the last solve [Pa].
@@ -86,6 +88,7 @@ impl Track {
             mass_prev: mass.clone(),
             mass_prev2: vec![0.0; n],
             mass_hist: vec![0.0; n],
+            liner: None,
             eta_node: vec![0.0; n],
             pc_node: vec![0.0; n],
             mass_next: mass,
@@ -124,6 +127,7 @@ impl Track {
     pub fn theta_inlet(&self, oil_supply_m: Option<f64>, u: f64, sigma: f64) -> f64 {
         match oil_supply_m {
             None => 1.0,
+            Some(h_oil) if h_oil.is_infinite() => 1.0,
             Some(h_oil) => {
                 let hs = &self.solver.grid().hs_node;
                 let hs_in = if u >= 0.0 { hs[0] } else { hs[hs.len() - 1] };
@@ -142,14 +146,26 @@ impl Track {
         self.mass_prev2.copy_from_slice(&other.mass_prev2);
         self.eta_node.copy_from_slice(&other.eta_node);
         self.pc_node.copy_from_slice(&other.pc_node);
+        self.liner.clone_from(&other.liner);
     }
 
     /// Keep the solved film as the history of the next step; returns the film's
-    /// mass balance residual (relative).
-    pub fn advance(&mut self, c: &Common, theta_inlet: f64, dt: f64) -> f64 {
+    /// mass balance residual (relative). With a tracked liner, `sweep` (the
+    /// ring's distance from TDC before and after the step [m]) books the oil the
+    /// film took in and let out over the step of `dt` [s].
+    pub fn advance(&mut self, c: &Common, theta_inlet: f64, dt: f64, sweep: (f64, f64)) -> f64 {
         self.predictor.record(&self.state, dt);
         let cond = c.with(&self.mass_hist, theta_inlet);
         let bal = self.solver.mass_balance(&cond, &self.state);
+        if let Some(l) = &mut self.liner {
+            // Leading edge: the lower one when the liner moves to +x.
+            let (taken, left) = if c.u >= 0.0 {
+                (bal.q_lower, bal.q_upper)
+            } else {
+                (-bal.q_upper, -bal.q_lower)
+            };
+            l.step(sweep.0, sweep.1, c.oil.density_atm(), taken * dt, left * dt);
+        }
         self.solver
             .stored_mass(&cond, &self.state, &mut self.mass_next);
         self.mass_prev2.copy_from_slice(&self.mass_prev);

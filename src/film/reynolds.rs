@@ -265,6 +265,10 @@ pub struct SolveReport {
 /// Integrated quantities of a converged film, per unit circumference.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct FilmBalance {
+    /// Mass flux through the lower edge face (x = -b/2), + toward +x [kg/(m s)].
+    pub q_lower: f64,
+    /// Mass flux through the upper edge face (x = +b/2), + toward +x [kg/(m s)].
+    pub q_upper: f64,
     /// Mass inflow minus outflow at the two edges [kg/(m s)].
     pub net_inflow: f64,
     /// Rate of change of the stored film [kg/(m s)].
@@ -1357,6 +1361,8 @@ impl FilmSolver {
             .max(held)
             .max(1e-300);
         FilmBalance {
+            q_lower: q_in,
+            q_upper: q_out,
             net_inflow: net,
             storage_rate: storage,
             relative_residual: (net - storage).abs() / scale,
