@@ -955,6 +955,18 @@ fn resolve_with(req: &EvalRequest, build_table: bool) -> Result<Resolved, InputE
     // release pressure of a closed cavity is atmospheric (seed 003).
     let (p_cav, cavity_venting) = match sv.cavitation_pressure_kpa {
         None => (crate::lubricant::P_ATM, CavityVenting::Gas),
+        // Open cavitation is the gas behind the ring filling the separated
+        // film: a fixed cavity pressure would silently make it JFO.
+        Some(v) if sv.cavitation == Some(CavitationInput::Open) => {
+            return Err(InputError::other(
+                "solver.cavitation_pressure_kpa",
+                Some(format!("{v}")),
+                "absent with solver.cavitation = open",
+                "open cavitation takes its cavity pressure from the gas behind the ring; \
+                 a fixed cavitation pressure applies to jfo, reynolds and half_sommerfeld"
+                    .into(),
+            ))
+        }
         Some(v) => (
             check("solver.cavitation_pressure_kpa", v, 0.0, 500.0, "kPa")? * 1e3,
             CavityVenting::Fixed,

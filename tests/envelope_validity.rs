@@ -143,10 +143,8 @@ fn open_cavitation_runs_and_carries_the_outlet_gas() {
 fn the_tracked_liner_conserves_its_oil() {
     // With operating.liner_oil = tracked the ring meets the rings' supply on the
     // downstrokes and, on the upstrokes, what it left itself per liner position:
-    // what the downstrokes lay the upstrokes meet, to round-off. (On the diesel
-    // the tracked run diverges: a flooded inlet draws more than the liner holds;
-    // docs/validation.md section 8.)
-    for preset in ["turnbull2021-si", "wolff-marine-2s"] {
+    // what the downstrokes lay the upstrokes meet, to round-off.
+    for preset in ["turnbull2021-si", "diesel-95x117", "wolff-marine-2s"] {
         let r = run(&format!(
             r#"{{"preset":"{preset}","operating":{{"oil_supply_um":2,"liner_oil":"tracked"}}}}"#
         ));
@@ -155,8 +153,8 @@ fn the_tracked_liner_conserves_its_oil() {
         assert!(l.liner_residual < 1e-8, "{preset}: {l:?}");
         if preset == "wolff-marine-2s" {
             // A valid run: the film gives back what it takes over the cycle, to
-            // its time discretisation. (The tracked SI run is not valid yet:
-            // docs/validation.md section 8.)
+            // its time discretisation. (The tracked SI and diesel runs still
+            // fail steps: docs/validation.md section 8.)
             assert!(r.diagnostics.valid, "{:?}", r.diagnostics);
             assert!(l.ring_residual < 1e-3, "{preset}: {l:?}");
         }

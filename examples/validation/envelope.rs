@@ -230,7 +230,7 @@ fn map_plot(
     let width = 420 * panels.len() as u32;
     let root = SVGBackend::new(path, (width.max(500), 420)).into_drawing_area();
     root.fill(&WHITE)?;
-    let root = root.titled(title, ("sans-serif", 18))?;
+    let root = root.margin(12, 4, 4, 4).titled(title, ("sans-serif", 18))?;
     let areas = root.split_evenly((1, panels.len()));
     let (x0, x1) = points
         .iter()
@@ -248,7 +248,7 @@ fn map_plot(
             .caption(*panel, ("sans-serif", 15))
             .margin(10)
             .x_label_area_size(35)
-            .y_label_area_size(50)
+            .y_label_area_size(60)
             .build_cartesian_2d((x0 - px)..(x1 + px), (y0 - py)..(y1 + py))?;
         chart
             .configure_mesh()

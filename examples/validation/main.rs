@@ -2236,9 +2236,9 @@ fn section_issue13(rn: &mut Runner, md: &mut String) -> Res<()> {
          itself per liner position (src/cycle/liner_oil.rs). Laid on the liner = met there \
          (the liner residual); taken into the film = let out over the cycle (the ring \
          residual, to the time discretisation). On the SI and diesel presets the tracked run \
-         is not valid yet: at the upstroke's start the ring meets its own deposit near BDC \
-         through a flooded inlet, which draws more than the liner holds, and the film fails \
-         (listed; the next step of this work).\n"
+         is not valid yet: steps of it fail (see the appendix), where the inlet, starved or \
+         flooded by the ring's own deposit, changes abruptly between neighbouring liner \
+         cells; the next step of this work.\n"
     )?;
     writeln!(
         md,

@@ -38,6 +38,21 @@ fn summary_value(v: &Value, field: &str) -> Option<f64> {
 
 fn eval(req: &Value) -> Result<Value, InputError> {
     let resp = ringpack::report::evaluate(&req.to_string(), &|| 0.0)?;
+    // A result that is not valid is not a value to difference.
+    if !resp.diagnostics.valid {
+        return Err(InputError {
+            field: "request".into(),
+            value: None,
+            allowed: "a design whose evaluation is valid".into(),
+            message: format!(
+                "the evaluation is not valid ({} failed steps, {} steps whose friction \
+                 aids the motion, orbit of {} cycles)",
+                resp.diagnostics.failed_steps,
+                resp.diagnostics.friction_aiding_steps,
+                resp.diagnostics.orbit_cycles
+            ),
+        });
+    }
     serde_json::to_value(resp).map_err(|e| InputError {
         field: String::new(),
         value: None,

@@ -282,7 +282,13 @@ pub fn work_estimate(case: &Case) -> f64 {
         None => (film, 0.0),
         Some(c) => (film * 2.0 * c.stations as f64, 2.0e5),
     };
-    set.max_cycles as f64 * (film + gas) + table
+    // A deactivated cylinder whose charge the cycle settles runs twice.
+    let runs = if case.trapped_charge.is_some() {
+        2.0
+    } else {
+        1.0
+    };
+    runs * set.max_cycles as f64 * (film + gas) + table
 }
 
 /// The Greenwood-Tripp law of the case's surface pair (seed 000 eq 10-13).
@@ -371,7 +377,10 @@ pub fn run(case: &Case) -> CycleResult {
             .map(|p| (t, p))
     });
     let Some((t, pressure)) = settled else {
-        // The first run stands; its net flow says how far from settled it is.
+        // The charge could not be settled under the friction: the first run's
+        // net flow is not closed, and its figures are not valid.
+        let mut first = first;
+        first.diagnostics.valid = false;
         return first;
     };
     let mut again = case.clone();

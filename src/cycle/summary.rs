@@ -281,10 +281,17 @@ pub fn diagnose(
         steps_per_cycle: grid.len(),
         failed_steps: failed,
         fallback_steps: steps.iter().filter(|r| r.used_fallback).count(),
-        max_mass_balance_residual: steps
-            .iter()
-            .map(|r| r.mass_balance_residual)
-            .fold(0.0, f64::max),
+        // NaN-propagating: a NaN residual must not pass for a small one.
+        max_mass_balance_residual: steps.iter().map(|r| r.mass_balance_residual).fold(
+            0.0,
+            |a: f64, b| {
+                if a.is_nan() || b.is_nan() {
+                    f64::NAN
+                } else {
+                    a.max(b)
+                }
+            },
+        ),
         max_load_residual: steps.iter().map(|r| r.load_residual).fold(0.0, f64::max),
         newton_iterations,
         mean_newton_iterations_per_step: newton_iterations as f64

@@ -129,6 +129,9 @@ impl Track {
             None => 1.0,
             Some(h_oil) if h_oil.is_infinite() => 1.0,
             Some(h_oil) => {
+                // (A layer is never negative; the clamp only guards the
+                // bookkeeping of a tracked liner that went wrong.)
+                let h_oil = h_oil.max(0.0);
                 let hs = &self.solver.grid().hs_node;
                 let hs_in = if u >= 0.0 { hs[0] } else { hs[hs.len() - 1] };
                 let h_in = crate::film::flow_factors::average_gap(self.state.h_m + hs_in, sigma).0;
@@ -158,8 +161,9 @@ impl Track {
         let cond = c.with(&self.mass_hist, theta_inlet);
         let bal = self.solver.mass_balance(&cond, &self.state);
         if let Some(l) = &mut self.liner {
-            // Leading edge: the lower one when the liner moves to +x.
-            let (taken, left) = if c.u >= 0.0 {
+            // Leading edge: the lower one on a downstroke (the sweep, not the
+            // sign of u at the step's end, which is -0 at TDC).
+            let (taken, left) = if sweep.1 >= sweep.0 {
                 (bal.q_lower, bal.q_upper)
             } else {
                 (-bal.q_upper, -bal.q_lower)

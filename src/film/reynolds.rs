@@ -339,6 +339,7 @@ pub struct FilmSolver {
 #[derive(Debug, Clone, PartialEq)]
 struct EvalKey {
     valid: bool,
+    mode: Option<Cavitation>,
     oil: Option<OilState>,
     u: f64,
     dt: f64,
@@ -350,8 +351,9 @@ struct EvalKey {
 }
 
 impl EvalKey {
-    fn matches(&self, c: &StepConditions, state: &FilmState) -> bool {
+    fn matches(&self, c: &StepConditions, state: &FilmState, mode: Cavitation) -> bool {
         self.valid
+            && self.mode == Some(mode)
             && self.oil.as_ref() == Some(c.oil)
             && self.u == c.u
             && self.dt == c.dt
@@ -362,8 +364,9 @@ impl EvalKey {
             && self.mass_prev == c.mass_prev
     }
 
-    fn record(&mut self, c: &StepConditions, state: &FilmState) {
+    fn record(&mut self, c: &StepConditions, state: &FilmState, mode: Cavitation) {
         self.valid = true;
+        self.mode = Some(mode);
         self.oil = Some(*c.oil);
         self.u = c.u;
         self.dt = c.dt;
@@ -465,6 +468,7 @@ impl FilmSolver {
             pc: z(n),
             evaluated: EvalKey {
                 valid: false,
+                mode: None,
                 oil: None,
                 u: 0.0,
                 dt: 0.0,
@@ -631,7 +635,8 @@ impl FilmSolver {
         // round-offs of them: the floor that the convergence test allows for.
         self.roundoff_floor = 16.0 * f64::EPSILON * term_max;
         self.cavity_pressures(c, state);
-        self.evaluated.record(c, state);
+        let mode = self.settings.cavitation;
+        self.evaluated.record(c, state, mode);
     }
 
     /// The cavity pressure p_c of each node at `state`, into `self.pc`.
@@ -1315,7 +1320,7 @@ impl FilmSolver {
     /// Film pressure load W_h = integral p dx [N/m] at a solved state (truncated
     /// at p_c for half-Sommerfeld).
     pub fn film_load(&mut self, c: &StepConditions, state: &FilmState) -> f64 {
-        if !self.evaluated.matches(c, state) {
+        if !self.evaluated.matches(c, state, self.settings.cavitation) {
             self.evaluate(c, state);
         }
         self.film_pressure_load(state)
@@ -1324,7 +1329,7 @@ impl FilmSolver {
     /// Cavity pressure p_c of each node of `state` [Pa, absolute] (evaluated here
     /// if the last evaluation was of another state).
     pub fn node_cavity_pressure(&mut self, c: &StepConditions, state: &FilmState) -> &[f64] {
-        if !self.evaluated.matches(c, state) {
+        if !self.evaluated.matches(c, state, self.settings.cavitation) {
             self.evaluate(c, state);
         }
         &self.pc
@@ -1334,7 +1339,7 @@ impl FilmSolver {
     /// state: inflow - outflow against the change of the stored film.
     pub fn mass_balance(&mut self, c: &StepConditions, state: &FilmState) -> FilmBalance {
         // The solve usually ends on an evaluation of this very state.
-        if !self.evaluated.matches(c, state) {
+        if !self.evaluated.matches(c, state, self.settings.cavitation) {
             self.evaluate(c, state);
         }
         let n = self.grid.len();
@@ -1372,7 +1377,7 @@ impl FilmSolver {
     /// Viscosity at each node of `state` [Pa s] (the values the film evaluation
     /// used; evaluated here if the last evaluation was of another state).
     pub fn node_viscosity(&mut self, c: &StepConditions, state: &FilmState) -> &[f64] {
-        if !self.evaluated.matches(c, state) {
+        if !self.evaluated.matches(c, state, self.settings.cavitation) {
             self.evaluate(c, state);
         }
         &self.eta
@@ -1381,7 +1386,7 @@ impl FilmSolver {
     /// Stored mass rho theta h_T at each node of a solved state [kg/m^2], the
     /// `mass_prev` of the next step.
     pub fn stored_mass(&self, c: &StepConditions, state: &FilmState, out: &mut [f64]) {
-        if self.evaluated.matches(c, state) {
+        if self.evaluated.matches(c, state, self.settings.cavitation) {
             // The same products the evaluation of this state formed.
             for (i, o) in out.iter_mut().enumerate() {
                 *o = self.rho[i] * state.theta[i] * self.ht[i];
