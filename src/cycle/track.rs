@@ -127,7 +127,6 @@ impl Track {
     pub fn theta_inlet(&self, oil_supply_m: Option<f64>, u: f64, sigma: f64) -> f64 {
         match oil_supply_m {
             None => 1.0,
-            Some(h_oil) if h_oil.is_infinite() => 1.0,
             Some(h_oil) => {
                 // (A layer is never negative; the clamp only guards the
                 // bookkeeping of a tracked liner that went wrong.)

@@ -714,16 +714,18 @@ impl FilmSolver {
         } else {
             0
         };
-        // Nodes vented so far (by the trailing edge's run): a node both runs reach
-        // takes the lower edge pressure.
-        let mut vented_to = usize::MAX;
+        // A run from one edge, `claimed` nodes already vented from the other
+        // edge (where both reach a node it takes the lower pressure); returns
+        // the nodes this run vented.
         let mut vent = |from_low: bool, p_edge: f64, first: usize, claimed: usize| {
             let mut last = 0;
             for j in 0..n - 2 {
                 let i = node(from_low, j);
-                // `claimed` counts the other run's nodes from the opposite edge.
-                let other = claimed != usize::MAX && n - 3 - j < claimed;
-                pc[i] = if other { pc[i].min(p_edge) } else { p_edge };
+                pc[i] = if n - 3 - j < claimed {
+                    pc[i].min(p_edge)
+                } else {
+                    p_edge
+                };
                 last = j + 1;
                 if j >= first && !cavitated(i, p_edge) {
                     break;
@@ -731,9 +733,9 @@ impl FilmSolver {
             }
             last
         };
-        vented_to = vent(!lead_low, p_out, first_out, vented_to);
+        let vented_from_trailing = vent(!lead_low, p_out, first_out, 0);
         if c.theta_inlet < 1.0 {
-            vent(lead_low, p_in, 0, vented_to);
+            vent(lead_low, p_in, 0, vented_from_trailing);
         }
     }
 
