@@ -105,13 +105,12 @@ fn a_collapsing_ring_is_resolved_not_failed() {
     // back to the cylinder past the face (blow-back).
     let r = run(r#"{"preset":"diesel-95x117","design":{"tension_n":5},"include_traces":true}"#);
     let d = &r.diagnostics;
-    // Since the gas-aware cavity (issue 13) one step of this case, at 282 deg,
-    // fails: the film whose trailing cavity is vented by the 1.87 bar second land
-    // is not balanced by the search there. It is reported, and the result is not
-    // valid; the next session takes it up (see docs/validation.md, section 8).
-    assert!(d.failed_steps <= 1, "{d:?}");
+    // Every step converges: where the film is pushed off the liner (its cavity
+    // vented by the higher second land) the gas takes the film's face load
+    // (src/cycle/face.rs).
+    assert_eq!(d.failed_steps, 0, "{d:?}");
     assert_eq!(d.gas_failed_steps, 0);
-    assert_eq!(d.valid, d.failed_steps == 0);
+    assert!(d.valid);
     assert!(d.gas_mass_balance_residual.unwrap() < 1e-6);
     let s = &r.summary;
     let share = s.ring_collapsed_share.unwrap();
@@ -153,7 +152,13 @@ fn more_tension_gives_less_blowby_only_where_the_ring_collapses() {
     };
     // A heavy 2 mm ring at 7000 rpm: inertia holds it on its upper flank at firing,
     // the groove then sees the second land, and the ring collapses until the face
-    // flow has pressurised the second land. More tension shortens the collapse.
+    // flow has pressurised the second land. More tension does not lengthen the
+    // collapse. (Since the film decides when the ring leaves the liner,
+    // src/cycle/face.rs, the collapse lasts about as long as the ring sits on its
+    // upper flank: the top land stands tens of bar above the groove, against p_e
+    // of 0.3 to 2 bar. Where the pressures are close, tension decides: the 5 N
+    // diesel ring of `a_collapsing_ring_is_resolved_not_failed` collapses, the
+    // preset's 30 N ring does not.)
     let (lo, hi) = (
         run_at(r#","axial_height_mm":2.0"#, 4.0),
         run_at(r#","axial_height_mm":2.0"#, 25.0),
@@ -162,7 +167,7 @@ fn more_tension_gives_less_blowby_only_where_the_ring_collapses() {
         lo.ring_collapsed_share.unwrap(),
         hi.ring_collapsed_share.unwrap(),
     );
-    assert!(cl > ch && ch > 0.0, "collapsed {cl} vs {ch}");
+    assert!(cl >= ch && ch > 0.0, "collapsed {cl} vs {ch}");
     let (bl, bh) = (
         lo.blowby_mg_per_cycle.unwrap(),
         hi.blowby_mg_per_cycle.unwrap(),

@@ -698,27 +698,40 @@ fn section_diesel(rn: &mut Runner, md: &mut String) -> Res<Vec<FilmPoint>> {
                     - 1.0)
                     .abs(),
             );
-            notes.push(format!(
+            let gap = s.max_collapse_gap_um.unwrap_or(f64::NAN);
+            let lifted = s.ring_lifted_share.unwrap_or(f64::NAN);
+            let mut note =
+                format!(
                 "- At {speed} rpm the top ring sits off its lower flank for {} of the cycle and \
-                 collapses radially for {} (largest collapse gap {} um, the groove's back \
-                 depth): the second land is charged at firing past the collapsed face and \
-                 vents only through the end gaps (the second ring sits on its lower flank in \
-                 this model; in an engine its own lift and collapse would vent it), so the \
-                 groove stays at {} - {} bar through the cycle and loads the film; hence the \
-                 thin mid-stroke film and the high FMEP. The collapse alternates between neighbouring steps (a radial flutter \
-                 that the quasi-static collapse closure resolves only step by step, \
-                 src/gas/collapse.rs), and the pattern alternates between cycles: the run is \
-                 reported as not periodic (residual {:.3}), although FMEP and blow-by settle: \
-                 {} more cycles change them by {:.1e}.",
-                pct(s.ring_lifted_share.unwrap_or(f64::NAN)),
+                 collapses radially for {} (largest collapse gap {} um{}): where the trailing \
+                 land's gas fills the face, no film carries the ring and it stands off the liner \
+                 (src/cycle/face.rs).",
+                pct(lifted),
                 pct(collapsed),
-                sig(s.max_collapse_gap_um.unwrap_or(f64::NAN), 3),
-                sig(b_lo, 3),
-                sig(b_hi, 3),
-                run.resp.diagnostics.periodicity_residual,
-                4,
-                drift
-            ));
+                sig(gap, 3),
+                if gap >= 499.0 { ", the groove's back depth" } else { "" },
+            );
+            if lifted >= 0.999 {
+                note.push_str(&format!(
+                    " The second land is charged at firing past the collapsed face and vents only \
+                     through the end gaps (the second ring sits on its lower flank in this model; \
+                     in an engine its own lift and collapse would vent it), so the groove stays at \
+                     {} - {} bar through the cycle and loads the film; hence the thin mid-stroke \
+                     film and the high FMEP.",
+                    sig(b_lo, 3),
+                    sig(b_hi, 3),
+                ));
+            }
+            note.push_str(&if d.orbit_cycles == 1 {
+                format!(" The cycle is periodic (residual {:.1e}).", d.periodicity_residual)
+            } else {
+                format!(
+                    " The run is not periodic (residual {:.1e}); {} more cycles change FMEP and \
+                     blow-by by {:.1e}.",
+                    d.periodicity_residual, 4, drift
+                )
+            });
+            notes.push(note);
         }
     }
     writeln!(md)?;
@@ -1502,10 +1515,14 @@ fn section_gas(
         md,
         "The top ring collapses (src/gas/collapse.rs) when the gas on its face pushes it \
          inward harder than the groove gas and its elastic pressure push it out, \
-         (p_groove + p_e) < (p_top land + p_second land)/2. Its face then stands off the liner \
-         on a gas gap that opens until the face flow restores the balance (at most the \
-         groove's back depth); no film carries or shears it meanwhile. Tension sets p_e and \
-         so decides whether and how long the ring collapses.\n"
+         (p_groove + p_e) < p_face. p_face is seed 001's linear profile \
+         (p_top land + p_second land)/2 while a film carries the ring; where no film does at \
+         any gap, because the trailing land's gas fills the face (the film's cavity is vented \
+         there), it is that land's pressure (src/cycle/face.rs). The face then stands off the \
+         liner on a gas gap that opens until the face flow restores the balance (at most the \
+         groove's back depth); no film carries or shears it meanwhile. Tension sets p_e: it \
+         decides whether the ring collapses where the pressures across the face are of the \
+         order of p_e, and matters little where they are tens of bar.\n"
     )?;
     writeln!(
         md,
@@ -1553,20 +1570,24 @@ fn section_gas(
         "\n- **Default SI design**: gas-loaded, it never collapses; blow-by is the same to \
          0.3 % from 4 to 25 N.\n\
          - **Heavy ring at high speed** (forward collapse): inertia holds the 2 mm ring on its \
-         upper flank at firing, the groove then sees the second land, and the face opens until \
-         the second land is within 2 p_e of the top land. More tension shortens the collapse \
-         and lowers the blow-by: the trend of issue 3, here and only here. The pack then stays \
-         charged through the cycle (the ring sits on its upper flank throughout, the second \
-         land above the cylinder), which is why this blow-by is 40x the default's.\n\
-         - **Diesel, light ring** (reverse collapse): late in the expansion the second land is \
-         more than 2 p_e above the top land and pushes the lower part of the face inward; the \
-         second land vents back to the cylinder past the face (blow-back, the path by which \
-         oil reaches the combustion chamber). The net blow-by is not monotone in tension: the \
-         vented gas no longer reaches the crankcase, but the collapse also changes the ring's \
-         lift. At the preset's 30 N the ring does not collapse.\n\
-         - Before this model, every such step failed (the film cannot carry a load below the \
-         mean of its edge pressures) and the cycle's figures were meaningless (the 2 mm ring \
-         at 7000 rpm failed all 296 steps).\n"
+         upper flank at firing, the groove then sees the second land, and the top land's gas \
+         on the face, tens of bar above the groove, pushes it off the liner for as long as it \
+         sits there, whatever its tension (the same steps from 4 to 25 N); the face opens until \
+         the face flow has charged the second land. More tension narrows the gap and lowers \
+         the blow-by (the trend of issue 3). The pack then stays charged through the cycle \
+         (the ring sits on its upper flank throughout, the second land above the cylinder), \
+         which is why this blow-by is an order of magnitude above the default's.\n\
+         - **Diesel, light ring** (reverse collapse): late in the expansion and in the \
+         exhaust stroke the second land stands above the top land; where it trails, its gas \
+         fills the face and pushes the ring inward, and the second land vents back to the \
+         cylinder past the face (blow-back, the path by which oil reaches the combustion \
+         chamber). The net blow-by is not monotone in tension: the vented gas no longer \
+         reaches the crankcase, but the collapse also changes the ring's lift. At the preset's \
+         30 N the ring does not collapse.\n\
+         - Before the collapse model every such step failed (the film cannot carry a load \
+         below the mean of its edge pressures), and before the face took the film's verdict \
+         (src/cycle/face.rs) the steps where the trailing land's gas filled the face failed \
+         (diesel-95x117 above 4500 rpm: 5 to 17 steps a cycle).\n"
     )?;
     for (preset, run) in defaults {
         let tr = run.traces();

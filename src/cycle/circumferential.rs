@@ -511,6 +511,9 @@ pub fn solve_ring(
         } else {
             f64::INFINITY
         },
+        // Not searched in `2d`: its collapse balance keeps seed 001's linear face
+        // profile.
+        pushed_off: false,
     }
 }
 

@@ -26,12 +26,38 @@ pub struct StepOutcome {
     pub used_fallback: bool,
     /// Final load residual, relative to the applied load.
     pub load_residual: f64,
+    /// No film in the allowed range balances the load because the film carries
+    /// more than the load at every gap the search visited, up to the widest: the
+    /// face's gas pushes the ring off the liner (see [`super::face`]).
+    pub pushed_off: bool,
 }
 
 /// Smallest and largest minimum film the search may visit, relative to sigma and
 /// absolute [m].
 const H_MIN_OVER_SIGMA: f64 = 1e-3;
 const H_MAX_M: f64 = 5e-4;
+/// Load residual, relative to the load, at which the bracketed search has
+/// balanced the step [-].
+const LOAD_TOLERANCE: f64 = 1e-6;
+
+/// The load [N/m] that the film and the asperities carry at minimum film `h_m`,
+/// the film solved at that fixed gap from `st`, and whether the film converged.
+fn carried<A: Fn(f64) -> (f64, f64)>(
+    solver: &mut FilmSolver,
+    c: &StepConditions,
+    st: &mut FilmState,
+    h_m: f64,
+    asperity: &A,
+) -> (f64, bool, usize) {
+    st.h_m = h_m;
+    let rep = solver.solve::<fn(f64) -> (f64, f64)>(c, st, None);
+    let wh = solver.film_load(c, st);
+    let grid = solver.grid();
+    let wa: f64 = (0..grid.len())
+        .map(|i| grid.weight(i) * asperity(st.h_m + grid.hs_node[i]).0)
+        .sum();
+    (wh + wa, rep.converged, rep.iterations)
+}
 
 /// Solve film and load balance at one step; `state` is the warm start and the
 /// result.
@@ -58,6 +84,7 @@ pub fn solve_step(
             iterations: rep.iterations,
             used_fallback: false,
             load_residual: rep.load_residual,
+            pushed_off: false,
         };
     }
     solver.restore_state(state);
@@ -83,27 +110,27 @@ fn bracketed<A: Fn(f64) -> (f64, f64)>(
     target: &LoadTarget<A>,
 ) -> StepOutcome {
     let mut iterations = 0usize;
-    let mut last_converged = true;
     let w = target.load_n_per_m;
-    // Residual (W_h + W_a - W)/W at h_m = exp(y), solving the film at fixed h_m.
-    let mut eval = |y: f64, st: &mut FilmState| -> f64 {
-        st.h_m = y.exp();
-        let rep = solver.solve::<fn(f64) -> (f64, f64)>(c, st, None);
-        iterations += rep.iterations;
-        last_converged = rep.converged;
-        let wh = solver.film_load(c, st);
-        let n = solver.grid().len();
-        let mut wa = 0.0;
-        for i in 0..n {
-            wa += solver.grid().weight(i) * (target.asperity)(st.h_m + solver.grid().hs_node[i]).0;
-        }
-        (wh + wa - w) / w
+    // Residual (W_h + W_a - W)/W at h_m = exp(y), solving the film at fixed h_m,
+    // and whether that film converged.
+    let mut eval = |y: f64, st: &mut FilmState| -> (f64, bool) {
+        let (carried, ok, its) = carried(solver, c, st, y.exp(), &target.asperity);
+        iterations += its;
+        ((carried - w) / w, ok)
     };
     let y_lo_lim = target.h_min_m.ln();
     let y_hi_lim = target.h_max_m.ln();
     let y0 = state.h_m.clamp(target.h_min_m, target.h_max_m).ln();
     let mut st = state.clone();
-    let f0 = eval(y0, &mut st);
+    // The converged film of smallest load residual met so far, and its residual.
+    let mut best: Option<(f64, FilmState)> = None;
+    let note = |f: f64, ok: bool, st: &FilmState, best: &mut Option<(f64, FilmState)>| {
+        if ok && best.as_ref().is_none_or(|(bf, _)| f.abs() < bf.abs()) {
+            *best = Some((f, st.clone()));
+        }
+    };
+    let (f0, ok) = eval(y0, &mut st);
+    note(f0, ok, &st, &mut best);
     // Widen: f decreases with y; f > 0 means the film must open.
     let (mut ya, mut fa, mut yb, mut fb) = (y0, f0, y0, f0);
     let mut step = 0.25;
@@ -116,7 +143,9 @@ fn bracketed<A: Fn(f64) -> (f64, f64)>(
             ya = yb;
             fa = fb;
             yb = (yb + step).min(y_hi_lim);
-            fb = eval(yb, &mut st);
+            let ok;
+            (fb, ok) = eval(yb, &mut st);
+            note(fb, ok, &st, &mut best);
             found = fb <= 0.0;
         } else {
             if ya <= y_lo_lim {
@@ -125,7 +154,9 @@ fn bracketed<A: Fn(f64) -> (f64, f64)>(
             yb = ya;
             fb = fa;
             ya = (ya - step).max(y_lo_lim);
-            fa = eval(ya, &mut st);
+            let ok;
+            (fa, ok) = eval(ya, &mut st);
+            note(fa, ok, &st, &mut best);
             found = fa >= 0.0;
         }
         step *= 2.0;
@@ -133,28 +164,33 @@ fn bracketed<A: Fn(f64) -> (f64, f64)>(
     if !found {
         // No film in the allowed range carries this load: report, do not hide.
         let y = if fa > 0.0 { yb } else { ya };
-        let f = eval(y, &mut st);
+        let (f, _) = eval(y, &mut st);
         *state = st;
         return StepOutcome {
             converged: false,
             iterations,
             used_fallback: true,
             load_residual: f.abs(),
+            pushed_off: f > 0.0 && y >= y_hi_lim,
         };
     }
-    // Illinois regula falsi on [ya, yb], fa >= 0 >= fb.
+    // Illinois regula falsi on [ya, yb], fa >= 0 >= fb. The film's load may jump
+    // where its cavity changes shape: the bracket then closes on the jump. The
+    // answer is the converged film of smallest residual met in the whole search,
+    // if it balances the load.
     let mut side = 0i32;
-    let mut y = y0;
     let mut f = f0;
     for _ in 0..100 {
-        if (yb - ya).abs() < 1e-12 || f.abs() < 1e-9 {
+        if (yb - ya).abs() < 1e-12 || f.abs() < LOAD_TOLERANCE * 1e-3 {
             break;
         }
-        y = (ya * fb - yb * fa) / (fb - fa);
+        let mut y = (ya * fb - yb * fa) / (fb - fa);
         if !(y > ya.min(yb) && y < ya.max(yb)) {
             y = 0.5 * (ya + yb);
         }
-        f = eval(y, &mut st);
+        let ok;
+        (f, ok) = eval(y, &mut st);
+        note(f, ok, &st, &mut best);
         if f > 0.0 {
             ya = y;
             fa = f;
@@ -171,14 +207,21 @@ fn bracketed<A: Fn(f64) -> (f64, f64)>(
             side = -1;
         }
     }
-    if st.h_m != y.exp() {
-        f = eval(y, &mut st);
-    }
-    *state = st;
+    let (f, converged) = match best {
+        Some((bf, bst)) if bf.abs() < LOAD_TOLERANCE => {
+            *state = bst;
+            (bf, true)
+        }
+        _ => {
+            *state = st;
+            (f, false)
+        }
+    };
     StepOutcome {
-        converged: last_converged && f.abs() < 1e-6,
+        converged,
         iterations,
         used_fallback: true,
         load_residual: f.abs(),
+        pushed_off: false,
     }
 }

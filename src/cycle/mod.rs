@@ -12,6 +12,8 @@
 //! change by less than the periodicity tolerance.
 //!
 //! * [`load_balance`]: the per-step solve, with its bracketed fallback.
+//! * [`face`]: the face pressure of the collapse balance where the film is pushed
+//!   off the liner.
 //! * [`gas_rule`]: the pressures above, behind and below the ring.
 //! * [`summary`]: cycle integrals (friction work, FMEP, minimum film, shares).
 //! * [`track`]: one film track and its time history.
@@ -20,6 +22,7 @@
 
 pub mod circumferential;
 pub mod crank_grid;
+pub mod face;
 pub mod gas_rule;
 pub mod liner_oil;
 pub mod load_balance;
@@ -32,6 +35,7 @@ use crate::film::friction::{friction, Asperities, FrictionPerLength};
 use crate::film::{
     Cavitation, FilmGrid, FilmSettings, FilmSolver, FilmState, FlowRoughness, StepConditions,
 };
+use crate::gas::collapse::FaceLoad;
 use crate::gas::pack::{TOP_FACE, TOP_GAP, TOP_LOWER_FLANK, TO_CRANKCASE};
 use crate::gas::{GasState, GasStep, StepInput, Trajectory};
 use crate::model::{Case, GasRule};
@@ -527,6 +531,7 @@ fn run_periodic(case: &Case) -> CycleResult {
                     flank_oil_viscosity_pa_s: flank_eta,
                     // Only a starting state: coarse sub-steps suffice.
                     max_substep_deg: set.gas_substep_deg.max(1.0),
+                    face_load: FaceLoad::LINEAR,
                 },
             );
         }
@@ -556,6 +561,9 @@ fn run_periodic(case: &Case) -> CycleResult {
         }
     }
     let mut liner_at_cycle_start = 0.0;
+    // The face load of the gas model's collapse balance (`face`): the linear
+    // profile, or while the ring stands off the liner the film's.
+    let mut face_load = FaceLoad::LINEAR;
     while cycles < set.max_cycles.max(1) {
         if let (Some((g, _)), Some(st)) = (&gas_model, &gas_state) {
             gas_mass_at_cycle_start = st.stored_mass(g.pack());
@@ -614,6 +622,14 @@ fn run_periodic(case: &Case) -> CycleResult {
             // by more than the change of friction). In `2d` the ring's conformity
             // follows the back pressure, and the leak past its face goes to the gas.
             let gas_start = gas_state;
+            // Back on the liner: the linear profile again; still off it: the
+            // trailing land of this step.
+            face_load = match gas_start {
+                Some(g) if g.face_gap_m > 0.0 && face_load != FaceLoad::LINEAR => {
+                    face::pushed_off(u)
+                }
+                _ => FaceLoad::LINEAR,
+            };
             gas_trajectory.clear();
             let mut coupling_iterations = 0;
             let mut coupling_residual;
@@ -644,6 +660,7 @@ fn run_periodic(case: &Case) -> CycleResult {
                                 friction_n_per_m: friction_guess,
                                 flank_oil_viscosity_pa_s: flank_eta,
                                 max_substep_deg: set.gas_substep_deg,
+                                face_load,
                             },
                             &mut gas_trajectory,
                         );
@@ -758,6 +775,16 @@ fn run_periodic(case: &Case) -> CycleResult {
                     };
                     (out, fr)
                 };
+                // A film pushed off the liner where the gas held the ring on it:
+                // the next pass gives the gas the face at the trailing land's
+                // pressure (`face`).
+                let push_off = out.pushed_off
+                    && stations.is_none()
+                    && gas_end.is_some()
+                    && face_load != face::pushed_off(u);
+                if push_off {
+                    face_load = face::pushed_off(u);
+                }
                 let f_new = fr.viscous + fr.boundary;
                 let change = (f_new - friction_guess).abs();
                 let independent = match gas_out {
@@ -769,18 +796,23 @@ fn run_periodic(case: &Case) -> CycleResult {
                 } else {
                     change / f_new.abs().max(COUPLING_FRICTION_FLOOR_N_PER_M)
                 };
+                // (Comparisons, not f64::max: a NaN residual stays NaN.)
                 if leak_change > coupling_residual {
-                    // (A comparison, not f64::max: a NaN residual stays NaN.)
                     coupling_residual = leak_change;
                 }
-                let done = (independent && leak_change <= COUPLING_TOLERANCE)
-                    || coupling_residual <= COUPLING_TOLERANCE
+                let done = (!push_off
+                    && ((independent && leak_change <= COUPLING_TOLERANCE)
+                        || coupling_residual <= COUPLING_TOLERANCE))
                     || coupling_iterations >= COUPLING_MAX_ITERATIONS;
                 friction_guess = f_new;
                 if done {
                     break (out, fr, pr, gas_out, gas_end);
                 }
-                last_film = if detached { None } else { Some((out, fr, pr)) };
+                last_film = if detached || push_off {
+                    None
+                } else {
+                    Some((out, fr, pr))
+                };
             };
             if let Some(st) = gas_end {
                 gas_state = Some(st);

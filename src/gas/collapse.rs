@@ -26,14 +26,41 @@
 //! d the groove's back depth: a ring pushed all the way in stops at the groove
 //! root, where the margin may stay negative. Our closure, a lumped model: the
 //! seeds name collapse but give no model of it.
+//!
+//! The face pressure. Seed 001's linear profile, (p_1 + p_3)/2
+//! ([`FaceLoad::LINEAR`]), while a film carries the ring. Where the gas holds the
+//! ring on the liner but no film carries it at any gap (the film's cavity is
+//! vented at the trailing edge's gas, and a higher trailing pressure fills the
+//! face), the cycle gives the balance the face at the trailing land's pressure
+//! (src/cycle/face.rs), held while the ring is off the liner. In general
+//! p_face = w p_1 + (1 - w) p_3 and the margin is (p_2 + p_e) - p_face.
 
 use super::pack::RingPack;
 
-/// The collapse margin (p_2 + p_e) - (p_1 + p_3)/2 [Pa] at the volume pressures
-/// `p` (top land, groove, second land, ...): negative when the face gas would push
+/// How the pressure on the ring's face divides between the top land (p_1) and
+/// the second land (p_3): p_face = w p_1 + (1 - w) p_3.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FaceLoad {
+    /// The top land's weight w [-]: 1/2 is seed 001's linear profile, 1 the face
+    /// at the top land's pressure, 0 at the second land's.
+    pub upper_weight: f64,
+}
+
+impl FaceLoad {
+    /// The linear profile of seed 001 assumption 7.
+    pub const LINEAR: Self = Self { upper_weight: 0.5 };
+
+    /// The face pressure at the lands' pressures [Pa].
+    pub fn pressure(&self, p_upper_pa: f64, p_lower_pa: f64) -> f64 {
+        p_lower_pa + self.upper_weight * (p_upper_pa - p_lower_pa)
+    }
+}
+
+/// The collapse margin (p_2 + p_e) - p_face [Pa] at the volume pressures `p`
+/// (top land, groove, second land, ...): negative when the face gas would push
 /// the ring off the liner.
-pub fn margin(pack: &RingPack, p: &[f64]) -> f64 {
-    p[1] + pack.top.elastic_pressure_pa - 0.5 * (p[0] + p[2])
+pub fn margin(pack: &RingPack, p: &[f64], face: FaceLoad) -> f64 {
+    p[1] + pack.top.elastic_pressure_pa - face.pressure(p[0], p[2])
 }
 
 /// Tolerance of the collapse balance, relative to the top land pressure [-].
@@ -53,11 +80,24 @@ mod tests {
         let p = test_pack();
         // Groove at the top-land pressure (ring on its lower flank): held out by
         // p_e plus half the drop across the face.
-        let m = margin(&p, &[30e5, 30e5, 2e5, 1e5, 1e5]);
+        let m = margin(&p, &[30e5, 30e5, 2e5, 1e5, 1e5], FaceLoad::LINEAR);
         assert!((m - (2.2e5 + 14e5)).abs() < 1e-6);
         // Groove at the second-land pressure (ring on its upper flank): collapses
         // once the drop across the face exceeds 2 p_e.
-        assert!(margin(&p, &[6.5e5, 2e5, 2e5, 1e5, 1e5]) < 0.0);
-        assert!(margin(&p, &[6.3e5, 2e5, 2e5, 1e5, 1e5]) > 0.0);
+        assert!(margin(&p, &[6.5e5, 2e5, 2e5, 1e5, 1e5], FaceLoad::LINEAR) < 0.0);
+        assert!(margin(&p, &[6.3e5, 2e5, 2e5, 1e5, 1e5], FaceLoad::LINEAR) > 0.0);
+    }
+
+    #[test]
+    fn a_face_at_the_second_land_collapses_a_ring_the_linear_profile_holds() {
+        let p = test_pack();
+        // Ring on its lower flank (groove at the top land's 2 bar), 5 bar in the
+        // second land: held by the linear profile, not when the face is at 5 bar.
+        let lands = [2e5, 2e5, 5e5, 1e5, 1e5];
+        assert!(margin(&p, &lands, FaceLoad::LINEAR) > 0.0);
+        let at_second = FaceLoad { upper_weight: 0.0 };
+        assert!(margin(&p, &lands, at_second) < 0.0);
+        let w = FaceLoad { upper_weight: 0.3 };
+        assert!((w.pressure(2e5, 5e5) - 4.1e5).abs() < 1e-9);
     }
 }

@@ -109,6 +109,8 @@ pub struct StepInput<'a> {
     pub flank_oil_viscosity_pa_s: f64,
     /// Largest sub-step [deg of crank] (default [`MAX_SUBSTEP_DEG`]).
     pub max_substep_deg: f64,
+    /// The face pressure of the collapse balance ([`collapse::FaceLoad`]).
+    pub face_load: collapse::FaceLoad,
 }
 
 /// What one crank step of the gas model produced.
@@ -403,6 +405,7 @@ impl GasStep {
             p_cyl,
             p_cc: input.crankcase_pa,
             dt,
+            face: input.face_load,
         };
         let g_start = earlier.map_or(old.face_gap_m, |e| e.2);
         let (attempt, face_gap, collapse_ok, iterations) = self.collapse_search(&ctx, g_start);
@@ -478,7 +481,7 @@ impl GasStep {
         let mut eval = |g: f64| {
             let a = self.attempt(ctx, g);
             iterations += a.iterations;
-            let m = collapse::margin(pack, &a.solved.p);
+            let m = collapse::margin(pack, &a.solved.p, ctx.face);
             let tol = collapse::MARGIN_TOLERANCE * a.solved.p[0].max(a.solved.p[2]);
             (a, m, tol)
         };
@@ -871,6 +874,8 @@ struct Context<'a> {
     p_cc: f64,
     /// Sub-step [s].
     dt: f64,
+    /// The face pressure of the collapse balance.
+    face: collapse::FaceLoad,
 }
 
 /// One solve of a sub-step at a given face gap.
@@ -978,6 +983,7 @@ mod tests {
                 friction_n_per_m: friction,
                 flank_oil_viscosity_pa_s: 0.01,
                 max_substep_deg: MAX_SUBSTEP_DEG,
+                face_load: super::collapse::FaceLoad::LINEAR,
             };
             out = Some(model.advance(&mut st, &input));
         }
@@ -1004,7 +1010,7 @@ mod tests {
         // Held on the lower flank, the groove is at the top land's pressure and the
         // ring is not collapsed.
         assert_eq!(st.face_gap_m, 0.0);
-        assert!(super::collapse::margin(&pack, &st.p_pa) > 0.0);
+        assert!(super::collapse::margin(&pack, &st.p_pa, super::collapse::FaceLoad::LINEAR) > 0.0);
         // Pressures fall along the chain.
         assert!(st.p_pa[0] < 30e5 && st.p_pa[0] > st.p_pa[2] && st.p_pa[2] > st.p_pa[4]);
         assert!(st.p_pa[4] > 1e5);
@@ -1027,7 +1033,7 @@ mod tests {
         assert!(out.converged);
         assert_eq!(st.lift.z_m, pack.top.side_clearance_m);
         assert!(st.face_gap_m > 0.0 && st.face_gap_m < pack.top.back_depth_m);
-        let m = super::collapse::margin(&pack, &st.p_pa);
+        let m = super::collapse::margin(&pack, &st.p_pa, super::collapse::FaceLoad::LINEAR);
         assert!(m.abs() <= 1e-7 * st.p_pa[0], "margin {m} Pa");
         assert!((st.p_pa[0] - st.p_pa[2] - 2.0 * 0.5e5).abs() < 0.02 * 0.5e5);
         let f = out.flows_kg_s;
@@ -1116,6 +1122,7 @@ mod tests {
                 friction_n_per_m: 0.0,
                 flank_oil_viscosity_pa_s: 0.005,
                 max_substep_deg: MAX_SUBSTEP_DEG,
+                face_load: super::collapse::FaceLoad::LINEAR,
             };
             let o = model.advance(&mut st, &input);
             assert!(o.converged, "step {k}");

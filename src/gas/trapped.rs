@@ -97,6 +97,8 @@ fn net_outflow(spring: &Spring, p_bdc: f64) -> (f64, f64) {
                     friction_n_per_m: friction(0.5 * (a + b)),
                     flank_oil_viscosity_pa_s: flank_eta,
                     max_substep_deg: substep_deg,
+                    // Without a film, seed 001's linear face profile.
+                    face_load: super::collapse::FaceLoad::LINEAR,
                 },
             );
             if c + 1 == WARM_UP_CYCLES {
