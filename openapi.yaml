@@ -462,11 +462,11 @@ components:
         axial_nodes: {type: [integer, "null"], minimum: 11, maximum: 2001}
         cavitation: {type: [string, "null"], enum: [jfo, reynolds, half_sommerfeld, open, null], description: "jfo (default, mass-conserving, gas-aware cavities), reynolds, half_sommerfeld, open (separation without reformation: the gas behind the ring fills the diverging side)"}
         asperity_model: {type: [string, "null"], enum: [exact, polynomial, power_law, null]}
-        max_cycles: {type: [integer, "null"], minimum: 1, maximum: 50}
+        max_cycles: {type: [integer, "null"], minimum: 1, maximum: 50, description: "Cycles allowed to reach periodicity (default 12)"}
         periodic_tolerance: {type: [number, "null"], minimum: 1.0e-9, maximum: 0.1}
         cavitation_pressure_kpa: {type: [number, "null"], minimum: 0, maximum: 500, description: "A fixed cavity pressure, overriding the gas-aware default (a closed cavity at 101.325 kPa but never above the gas around the ring; one open to a ring edge at that edge's gas pressure)"}
         gas_model: {type: [string, "null"], enum: [coupled, uncoupled, null]}
-        gas_substep_deg: {type: [number, "null"], minimum: 0.01, maximum: 2}
+        gas_substep_deg: {type: [number, "null"], minimum: 0.01, maximum: 2, description: "Largest sub-step of the gas model and the ring lift [deg] (default 0.0625)"}
         fidelity: {type: [string, "null"], enum: ["1d", "2d", null], description: "1d (default): axisymmetric film; 2d: the film at stations around the ring, the ring bent into its bore"}
         circumferential_nodes: {type: [integer, "null"], minimum: 8, maximum: 96, description: "2d only: film stations around the ring (default 24, or 4 per wavelength of the highest distortion order when that is more); at least 4 x that order"}
         film_2d_crank_deg:

@@ -60,6 +60,12 @@ impl InputError {
     }
 }
 
+/// Cycles a run may take to become periodic, unless the request says. Twelve:
+/// with the 0.0625 deg gas sub-step the diesel preset at 1250 rpm on SAE 10W40
+/// settles in 9 (its periodicity residual is 1.1e-4 after 8), and a run that
+/// settles sooner stops there.
+pub const DEFAULT_MAX_CYCLES: usize = 12;
+
 fn fmt_num(v: f64) -> String {
     if v.is_finite() {
         format!("{v}")
@@ -258,7 +264,7 @@ pub struct SolverInput {
     pub cavitation: Option<CavitationInput>,
     /// `exact` (default), `polynomial`, `power_law`.
     pub asperity_model: Option<AsperityInput>,
-    /// Cycles allowed to reach periodicity.
+    /// Cycles allowed to reach periodicity (default [`DEFAULT_MAX_CYCLES`]).
     pub max_cycles: Option<usize>,
     /// Periodicity tolerance (relative).
     pub periodic_tolerance: Option<f64>,
@@ -942,7 +948,7 @@ fn resolve_with(req: &EvalRequest, build_table: bool) -> Result<Resolved, InputE
     )?;
     let nodes = sv.axial_nodes.unwrap_or(preset.default_axial_nodes);
     check("solver.axial_nodes", nodes as f64, 11.0, 2001.0, "")?;
-    let max_cycles = sv.max_cycles.unwrap_or(8);
+    let max_cycles = sv.max_cycles.unwrap_or(DEFAULT_MAX_CYCLES);
     check("solver.max_cycles", max_cycles as f64, 1.0, 50.0, "")?;
     let ptol = check(
         "solver.periodic_tolerance",

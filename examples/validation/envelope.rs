@@ -402,5 +402,92 @@ pub fn section_envelope(md: &mut String, img: &Path) -> Res<()> {
         "Over the three maps {} of {} points hold every test.\n",
         total.0, total.1
     )?;
+    section_gas_substep(md)
+}
+
+/// Points of the gas sub-step study: where the ring's lift is busiest.
+fn substep_points() -> Vec<(String, Value)> {
+    let mut v = Vec::new();
+    for (load, scavenge, peak) in [
+        (25.0, 1.36, 83.0),
+        (50.0, 2.14, 112.0),
+        (75.0, 2.99, 141.0),
+        (100.0, 3.85, 156.0),
+    ] {
+        for speed in [60.0, 90.0, 120.0] {
+            v.push((
+                format!("wolff-marine-2s, {load:.0} % load, {speed:.0} rpm"),
+                json!({"preset": "wolff-marine-2s", "operating": {
+                    "speed_rpm": speed, "intake_pressure_bar": scavenge, "peak_pressure_bar": peak}}),
+            ));
+        }
+    }
+    for speed in [800.0, 1250.0, 3000.0, 5000.0] {
+        v.push((
+            format!("diesel-95x117, {speed:.0} rpm"),
+            json!({"preset": "diesel-95x117", "operating": {"speed_rpm": speed}}),
+        ));
+    }
+    for (speed, intake) in [(3000.0, 1.0), (3000.0, 0.5), (1000.0, 0.3), (7000.0, 1.0)] {
+        v.push((
+            format!("turnbull2021-si, {speed:.0} rpm, intake {intake} bar"),
+            json!({"operating": {"speed_rpm": speed, "intake_pressure_bar": intake,
+                "peak_pressure_bar": 65.0 * intake}}),
+        ));
+    }
+    v
+}
+
+/// The gas model's sub-step (`solver.gas_substep_deg`): FMEP, minimum film and
+/// blow-by against the finest, and whether the run is valid and periodic.
+fn section_gas_substep(md: &mut String) -> Res<()> {
+    const SUBSTEPS: [f64; 4] = [0.25, 0.125, 0.0625, 0.03125];
+    writeln!(md, "### The gas sub-step\n")?;
+    writeln!(
+        md,
+        "The gas model and the ring's lift are marched in sub-steps of at most \
+         `solver.gas_substep_deg` (twice that while the ring sits firmly on a flank). Each \
+         entry: the change of FMEP / minimum film / blow-by against the finest sub-step \
+         ({} deg), and `V` where the run is valid, with its `orbit_cycles` (1 periodic, \
+         0 neither periodic nor an orbit). The default is {} deg (src/gas/network.rs, \
+         `MAX_SUBSTEP_DEG`).\n",
+        SUBSTEPS[3],
+        ringpack::gas::network::MAX_SUBSTEP_DEG
+    )?;
+    writeln!(
+        md,
+        "| point | {} |",
+        SUBSTEPS.map(|s| format!("{s} deg")).join(" | ")
+    )?;
+    writeln!(md, "|---|{}", "---|".repeat(SUBSTEPS.len()))?;
+    for (name, body) in substep_points() {
+        let mut runs = Vec::new();
+        for s in SUBSTEPS {
+            let mut b = body.clone();
+            b["solver"] = json!({"gas_substep_deg": s});
+            runs.push(eval(&b).map_err(|e| format!("{name} at {s} deg: {e}"))?);
+        }
+        let fin = &runs[SUBSTEPS.len() - 1].summary;
+        let rel = |a: f64, b: f64| if b != 0.0 { 100.0 * (a / b - 1.0) } else { 0.0 };
+        let cells: Vec<String> = runs
+            .iter()
+            .map(|r| {
+                let s = &r.summary;
+                format!(
+                    "{}{} {:+.1} / {:+.1} / {:+.1} %",
+                    if r.diagnostics.valid { "V" } else { "-" },
+                    r.diagnostics.orbit_cycles,
+                    rel(s.fmep_kpa, fin.fmep_kpa),
+                    rel(s.min_film_um, fin.min_film_um),
+                    rel(
+                        s.blowby_mg_per_cycle.unwrap_or(0.0),
+                        fin.blowby_mg_per_cycle.unwrap_or(0.0)
+                    ),
+                )
+            })
+            .collect();
+        writeln!(md, "| {name} | {} |", cells.join(" | "))?;
+    }
+    writeln!(md)?;
     Ok(())
 }

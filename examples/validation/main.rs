@@ -723,7 +723,10 @@ fn section_diesel(rn: &mut Runner, md: &mut String) -> Res<Vec<FilmPoint>> {
                 ));
             }
             note.push_str(&if d.orbit_cycles == 1 {
-                format!(" The cycle is periodic (residual {:.1e}).", d.periodicity_residual)
+                format!(
+                    " The cycle is periodic (residual {:.1e}).",
+                    d.periodicity_residual
+                )
             } else {
                 format!(
                     " The run is not periodic (residual {:.1e}); {} more cycles change FMEP and \
@@ -2256,16 +2259,17 @@ fn section_issue13(rn: &mut Runner, md: &mut String) -> Res<()> {
          The ring meets the 2 um layer on the downstrokes and, on the upstrokes, what it left \
          itself per liner position (src/cycle/liner_oil.rs). Laid on the liner = met there \
          (the liner residual); taken into the film = let out over the cycle (the ring \
-         residual, to the time discretisation). On the SI and diesel presets the tracked run \
-         is not valid yet: steps of it fail (see the appendix), where the inlet, starved or \
-         flooded by the ring's own deposit, changes abruptly between neighbouring liner \
-         cells; the next step of this work.\n"
+         residual, to the time discretisation). Where the tracked run is not valid, steps of \
+         it fail (the failed-steps column): the load balance closes on a jump of the film's \
+         load where the inlet, starved or flooded by the ring's own deposit, changes abruptly \
+         between neighbouring liner cells or between the supply and the deposit at a dead \
+         centre; the next step of this work.\n"
     )?;
     writeln!(
         md,
-        "| preset | laid [mg/cycle] | met [mg/cycle] | taken [mg/cycle] | left [mg/cycle] | to the top land [mg/cycle] | liner residual | ring residual | valid |"
+        "| preset | laid [mg/cycle] | met [mg/cycle] | taken [mg/cycle] | left [mg/cycle] | to the top land [mg/cycle] | liner residual | ring residual | failed steps | valid |"
     )?;
-    writeln!(md, "|---|---|---|---|---|---|---|---|---|")?;
+    writeln!(md, "|---|---|---|---|---|---|---|---|---|---|")?;
     for preset in PRESETS {
         let r = rn.eval(
             &format!("issue 13: {preset} tracked liner 2 um"),
@@ -2275,7 +2279,7 @@ fn section_issue13(rn: &mut Runner, md: &mut String) -> Res<()> {
         if let Some(l) = d.liner_oil {
             writeln!(
                 md,
-                "| {preset} | {:.2} | {:.2} | {:.2} | {:.2} | {:.3} | {:.1e} | {:.1e} | {} |",
+                "| {preset} | {:.2} | {:.2} | {:.2} | {:.2} | {:.3} | {:.1e} | {:.1e} | {} | {} |",
                 l.laid_mg_per_cycle,
                 l.met_mg_per_cycle,
                 l.taken_mg_per_cycle,
@@ -2283,6 +2287,7 @@ fn section_issue13(rn: &mut Runner, md: &mut String) -> Res<()> {
                 l.to_top_land_mg_per_cycle,
                 l.liner_residual,
                 l.ring_residual,
+                d.failed_steps,
                 yes_no(d.valid)
             )?;
         }

@@ -97,7 +97,8 @@ pub fn solve_step(
         // failed. What the search left is not a solution and may not even be finite
         // (a film opened by orders of magnitude in one step carries an enormous
         // squeeze pressure): keep the warm start instead, which is finite, and let
-        // the step be counted as failed.
+        // the step be counted as failed (the cycle then goes back to the last
+        // step's film).
         solver.restore_state(state);
     }
     out

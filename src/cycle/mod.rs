@@ -265,8 +265,8 @@ pub fn time_grid(case: &Case) -> CrankGrid {
 /// of one core: per cycle (at most `max_cycles`) the film's node-steps, weighted
 /// by `1 + N/250` for the Newton iterations that grow with the node count N, plus
 /// two units per sub-step of the coupled gas model. Calibrated on the CI machine
-/// (docs/performance.md): the default case is about 2.3e5 units (8 cycles
-/// allowed, 16 ms each), 2001 nodes about 5.3e6 units per cycle (4.9 s). A
+/// (docs/performance.md): the default case is about 5.5e5 units (12 cycles
+/// allowed), 2001 nodes about 5.3e6 units per cycle (4.9 s). A
 /// service uses it to refuse, before it starts, work too long for one request.
 pub fn work_estimate(case: &Case) -> f64 {
     let set = &case.solver;
@@ -483,7 +483,7 @@ fn run_periodic(case: &Case) -> CycleResult {
         .map(|st| CircumferentialTrace::new(st, case, &grid));
     let mut steps = vec![StepRecord::default(); n_steps];
     // The last cycles' traces, newest first, to recognise a periodic cycle (lag 1)
-    // or an orbit of up to MAX_ORBIT_CYCLES cycles.
+    // or an orbit of up to MAX_ORBIT_CYCLES cycles (confirmed over two cycles).
     let mut past_cycles: Vec<CycleTrace> = Vec::new();
     let mut periodicity_residual = f64::INFINITY;
     let mut cycles = 0;
@@ -729,7 +729,17 @@ fn run_periodic(case: &Case) -> CycleResult {
                         None => {
                             let t = &mut tracks[0];
                             let c = common.with(&t.mass_hist, theta_inlets[0]);
-                            solve_step(&mut t.solver, &c, &mut t.state, load, &gt, sigma)
+                            let out = solve_step(&mut t.solver, &c, &mut t.state, load, &gt, sigma);
+                            if !out.converged {
+                                // A failed step keeps the last step's film, not the
+                                // predictor's extrapolation, which can be far off
+                                // (1.5e-12 m on the tracked diesel liner, after
+                                // which every step failed): the step is counted as
+                                // failed either way, and the next one starts from a
+                                // film that was a solution.
+                                t.state.clone_from(&t.film_before);
+                            }
+                            out
                         }
                         Some(st) => {
                             st.gaps(s, pr.back_pa, &mut delta);
@@ -916,19 +926,24 @@ fn run_periodic(case: &Case) -> CycleResult {
                 orbit_cycles = 1;
                 break;
             }
-            // Not periodic: has it settled into an orbit of several cycles?
-            let orbit = past_cycles
-                .iter()
-                .enumerate()
-                .skip(1)
-                .find(|(_, old)| now.difference(old, p_scale) <= set.periodic_tolerance);
-            if let Some((lag, _)) = orbit {
-                orbit_cycles = lag + 1;
+            // Not periodic: has it settled into an orbit of m cycles? This cycle
+            // repeats the one m back, and the cycle before it the one m before
+            // that: a slowly damped oscillation passes the first test long before
+            // it has settled, seldom both.
+            let repeats =
+                |a: &CycleTrace, b: &CycleTrace| a.difference(b, p_scale) <= set.periodic_tolerance;
+            let orbit = (2..=MAX_ORBIT_CYCLES).find(|&m| {
+                past_cycles.len() > m
+                    && repeats(&now, &past_cycles[m - 1])
+                    && repeats(&past_cycles[0], &past_cycles[m])
+            });
+            if let Some(m) = orbit {
+                orbit_cycles = m;
                 break;
             }
         }
         past_cycles.insert(0, now);
-        past_cycles.truncate(MAX_ORBIT_CYCLES);
+        past_cycles.truncate(MAX_ORBIT_CYCLES + 1);
     }
     let summary = summary::summarise(&steps, &grid, case);
     let mut diagnostics = summary::diagnose(

@@ -103,8 +103,8 @@ pub struct Diagnostics {
     /// Mean Newton iterations per step over all cycles.
     pub mean_newton_iterations_per_step: f64,
     /// 1: the last cycle repeats the one before it (periodic); m > 1: the march
-    /// settled into an orbit of m cycles (the last cycle repeats the one m cycles
-    /// before, not the one before); 0: neither within `max_cycles`.
+    /// settled into an orbit of m cycles (the last two cycles repeat the ones m
+    /// cycles before them, not the ones before); 0: neither within `max_cycles`.
     pub orbit_cycles: usize,
     /// Steps of the last cycle whose friction aided the ring's motion instead of
     /// resisting it (F V_p > [`AIDING_POWER_SHARE`] of the mean friction power).

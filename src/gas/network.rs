@@ -34,8 +34,15 @@ use super::ring_lift::{self, gas_force, Lift, Seat, GRAVITY};
 use crate::engine::{Geometry, PressureTrace};
 use nalgebra::{SMatrix, SVector};
 
-/// Default largest sub-step of the gas model [deg of crank].
-pub const MAX_SUBSTEP_DEG: f64 = 0.25;
+/// Default largest sub-step of the gas model [deg of crank]. The ring's lift is
+/// the finest motion the march resolves: at 0.25 deg the marine preset's lift at
+/// 25-50 % load fell into 2- to 4-cycle orbits that are not there at finer
+/// sub-steps, with minimum films 2-6 times the converged ones; at 0.0625 deg every
+/// point of the study in docs/validation.md (section 8, "The gas sub-step") is
+/// within 0.2 % of 0.03125 deg in FMEP, but three marine points where the ring
+/// flutters (25 % load at 90 and 120 rpm, 75 % at 120 rpm: within 2 % in FMEP,
+/// 15 % in minimum film).
+pub const MAX_SUBSTEP_DEG: f64 = 0.0625;
 /// While the ring sits firmly on a flank, sub-steps this many times longer.
 const COARSE_FACTOR: f64 = 2.0;
 /// Newton tolerance of the pressure solve: largest residual relative to the
@@ -961,6 +968,10 @@ mod tests {
     }
 
     /// As [`steady`], with the friction on the ring `friction` [N/m].
+    /// Sub-step of these tests' marches: what they check (steady states, mass
+    /// conservation) does not depend on it, only the pace of the march.
+    const TEST_SUBSTEP_DEG: f64 = 0.25;
+
     fn steady_with_friction(
         pack: RingPack,
         p_cyl: f64,
@@ -982,7 +993,7 @@ mod tests {
                 crankcase_pa: p_cc,
                 friction_n_per_m: friction,
                 flank_oil_viscosity_pa_s: 0.01,
-                max_substep_deg: MAX_SUBSTEP_DEG,
+                max_substep_deg: TEST_SUBSTEP_DEG,
                 face_load: super::collapse::FaceLoad::LINEAR,
             };
             out = Some(model.advance(&mut st, &input));
@@ -1121,7 +1132,7 @@ mod tests {
                 crankcase_pa: 1e5,
                 friction_n_per_m: 0.0,
                 flank_oil_viscosity_pa_s: 0.005,
-                max_substep_deg: MAX_SUBSTEP_DEG,
+                max_substep_deg: TEST_SUBSTEP_DEG,
                 face_load: super::collapse::FaceLoad::LINEAR,
             };
             let o = model.advance(&mut st, &input);
