@@ -402,6 +402,37 @@ pub fn section_envelope(md: &mut String, img: &Path) -> Res<()> {
         "Over the three maps {} of {} points hold every test.\n",
         total.0, total.1
     )?;
+    writeln!(
+        md,
+        "What the points that do not hold have in common (diagnosed by hand on the runs of \
+         issue 13, not regenerated here):\n\n\
+         - **Minimum film on the refined grid (3-7 %)**: mixed lubrication at a dead centre, \
+         where the asperities carry most of the load (lambda = h/sigma of 0.13 for the \
+         diesel at 800 rpm). The film converges in the nodes, at about first order: at \
+         800 rpm on 10W40 halving the crank step alone moves the minimum film by -1.5 %, \
+         doubling the nodes alone by +8.6 %, doubling them again by +2.5 %. The fix is a \
+         grid graded towards the barrel's apex.\n\
+         - **Single failed steps** (diesel at 5000-7000 rpm on 20W40): the bracketed load balance closes on a jump of the film's load, where a \
+         node's cavity switches between the closed pressure and the vented gas; the film at \
+         the jump does not converge (its Newton cycles between the two). At diesel 5000 rpm \
+         the load residual on the two sides of the jump is +6.6e-7 and -2.6e-7, under the \
+         1e-6 tolerance, but neither film is converged.\n\
+         - **The deactivated SI cylinder at 4000 and 6000 rpm**: its trapped charge's search has \
+         no balance at 4000 rpm (refused with its residual); at 6000 rpm the films just \
+         after TDC do not converge where the vented trailing cavity reaches the leading edge \
+         (the mass-conserving film has no bound theta >= 0 for a gap emptied of oil, and \
+         its film fraction goes negative there).\n\
+         - **Not periodic, the ring fluttering in its groove**: SI at 3000 rpm and 0.3 bar \
+         (the ring off its lower flank 95 % of the cycle; FMEP alternates between 2.071 and \
+         2.117 kPa from cycle to cycle in a 4-cycle pattern that has not settled in 12 \
+         cycles, at every gas sub-step of the table below); the marine preset at 25 % load \
+         and 120 rpm, and at 90-120 rpm its minimum film on the refined grid, where the \
+         march is not converged in the gas sub-step either (the table below).\n\
+         - **Friction aiding the motion at one step** (SI at 6000 rpm, 0.3 bar): 1 deg \
+         after TDC, at 0.56 m/s, -0.046 N of viscous friction against the new motion: the \
+         pressure-gradient shear of the squeeze film outweighs the Couette shear (which \
+         always resists) so near the reversal; 0.00 % of the work.\n"
+    )?;
     section_gas_substep(md)
 }
 
@@ -428,7 +459,13 @@ fn substep_points() -> Vec<(String, Value)> {
             json!({"preset": "diesel-95x117", "operating": {"speed_rpm": speed}}),
         ));
     }
-    for (speed, intake) in [(3000.0, 1.0), (3000.0, 0.5), (1000.0, 0.3), (7000.0, 1.0)] {
+    for (speed, intake) in [
+        (3000.0, 1.0),
+        (3000.0, 0.5),
+        (3000.0, 0.3),
+        (1000.0, 0.3),
+        (7000.0, 1.0),
+    ] {
         v.push((
             format!("turnbull2021-si, {speed:.0} rpm, intake {intake} bar"),
             json!({"operating": {"speed_rpm": speed, "intake_pressure_bar": intake,
