@@ -43,7 +43,10 @@ use nalgebra::{SMatrix, SVector};
 /// flutters (25 % load at 90 and 120 rpm, 75 % at 120 rpm: within 2 % in FMEP,
 /// 15 % in minimum film).
 pub const MAX_SUBSTEP_DEG: f64 = 0.0625;
-/// While the ring sits firmly on a flank, sub-steps this many times longer.
+/// While the ring sits firmly on a flank, sub-steps this many times longer. (8,
+/// 0.5 deg while seated as before issue 13, took the default case's run from 93
+/// to 81 ms, but three of the envelope's points lost their grid convergence and
+/// the deactivated SI cylinder at 5000 rpm its minimum film: docs/performance.md.)
 const COARSE_FACTOR: f64 = 2.0;
 /// Newton tolerance of the pressure solve: largest residual relative to the
 /// volume's storage and flow scale [-].
