@@ -230,6 +230,7 @@ fn the_work_estimate_scales_with_cycles_steps_and_nodes() {
     // 296 steps x 61 nodes x (1 + 61/250) film and 2 x 720/0.0625 gas units.
     let expected = 12.0 * (296.0 * 61.0 * (1.0 + 61.0 / 250.0) + 2.0 * 720.0 / 0.0625);
     assert!((base / expected - 1.0).abs() < 1e-12, "{base}");
+    assert!((4.5e5..6.5e5).contains(&base), "{base}");
     // Twice the cycles, twice the work; the engine runs up to three modes.
     let one = w(r#"{"solver":{"max_cycles":4}}"#);
     let two = w(r#"{"solver":{"max_cycles":8}}"#);

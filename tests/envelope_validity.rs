@@ -159,6 +159,7 @@ fn the_tracked_liner_conserves_its_oil() {
             // ring's own deposit, the SI and diesel ones more: docs/validation.md
             // section 8.)
             assert!(l.ring_residual < 1e-3, "{preset}: {l:?}");
+            assert!(r.diagnostics.failed_steps <= 1, "{:?}", r.diagnostics);
         }
     }
     // A tracked liner needs the supply.

@@ -43,7 +43,7 @@ enum Command {
         #[arg(long, env = "RINGPACK_WORKERS")]
         workers: Option<usize>,
         /// Largest work estimate of one evaluation (units of about a microsecond
-        /// of one core; the default case is about 2.3e5): costlier requests are
+        /// of one core; the default case is about 5.5e5): costlier requests are
         /// refused with 422 before they run.
         #[arg(long, env = "RINGPACK_MAX_WORK", default_value_t = 4e7)]
         max_work: f64,

@@ -486,7 +486,7 @@ fn section_gas_substep(md: &mut String) -> Res<()> {
          `solver.gas_substep_deg` (twice that while the ring sits firmly on a flank). Each \
          entry: the change of FMEP / minimum film / blow-by against the finest sub-step \
          ({} deg), and `V` where the run is valid, with its `orbit_cycles` (1 periodic, \
-         0 neither periodic nor an orbit). The default is {} deg (src/gas/network.rs, \
+         m > 1 an orbit of m cycles, 0 neither). The default is {} deg (src/gas/network.rs, \
          `MAX_SUBSTEP_DEG`).\n",
         SUBSTEPS[3],
         ringpack::gas::network::MAX_SUBSTEP_DEG

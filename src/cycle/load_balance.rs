@@ -123,15 +123,18 @@ fn bracketed<A: Fn(f64) -> (f64, f64)>(
     let y_hi_lim = target.h_max_m.ln();
     let y0 = state.h_m.clamp(target.h_min_m, target.h_max_m).ln();
     let mut st = state.clone();
-    // The converged film of smallest load residual met so far, and its residual.
+    // The converged film of smallest (finite) load residual met so far, and its
+    // residual.
     let mut best: Option<(f64, FilmState)> = None;
     let note = |f: f64, ok: bool, st: &FilmState, best: &mut Option<(f64, FilmState)>| {
-        if ok && best.as_ref().is_none_or(|(bf, _)| f.abs() < bf.abs()) {
+        if ok && f.is_finite() && best.as_ref().is_none_or(|(bf, _)| f.abs() < bf.abs()) {
             *best = Some((f, st.clone()));
         }
     };
     let (f0, ok) = eval(y0, &mut st);
     note(f0, ok, &st, &mut best);
+    // The residual of `st` (the film last solved) and whether it converged.
+    let mut last = (f0, ok);
     // Widen: f decreases with y; f > 0 means the film must open.
     let (mut ya, mut fa, mut yb, mut fb) = (y0, f0, y0, f0);
     let mut step = 0.25;
@@ -147,6 +150,7 @@ fn bracketed<A: Fn(f64) -> (f64, f64)>(
             let ok;
             (fb, ok) = eval(yb, &mut st);
             note(fb, ok, &st, &mut best);
+            last = (fb, ok);
             found = fb <= 0.0;
         } else {
             if ya <= y_lo_lim {
@@ -158,21 +162,35 @@ fn bracketed<A: Fn(f64) -> (f64, f64)>(
             let ok;
             (fa, ok) = eval(ya, &mut st);
             note(fa, ok, &st, &mut best);
+            last = (fa, ok);
             found = fa >= 0.0;
         }
         step *= 2.0;
     }
     if !found {
+        if let Some((bf, bst)) = best.filter(|(bf, _)| bf.abs() < LOAD_TOLERANCE) {
+            // No sign change, but a film met on the way balances the load.
+            *state = bst;
+            return StepOutcome {
+                converged: true,
+                iterations,
+                used_fallback: true,
+                load_residual: bf.abs(),
+                pushed_off: false,
+            };
+        }
         // No film in the allowed range carries this load: report, do not hide.
+        // `st` is the film at the end of the widening (the widest gap when the
+        // film must open): pushed off only if that film is a solution.
         let y = if fa > 0.0 { yb } else { ya };
-        let (f, _) = eval(y, &mut st);
+        let (f, ok) = last;
         *state = st;
         return StepOutcome {
             converged: false,
             iterations,
             used_fallback: true,
             load_residual: f.abs(),
-            pushed_off: f > 0.0 && y >= y_hi_lim,
+            pushed_off: ok && f.is_finite() && f > 0.0 && y >= y_hi_lim,
         };
     }
     // Illinois regula falsi on [ya, yb], fa >= 0 >= fb. The film's load may jump
@@ -192,6 +210,7 @@ fn bracketed<A: Fn(f64) -> (f64, f64)>(
         let ok;
         (f, ok) = eval(y, &mut st);
         note(f, ok, &st, &mut best);
+        last = (f, ok);
         if f > 0.0 {
             ya = y;
             fa = f;
@@ -215,7 +234,7 @@ fn bracketed<A: Fn(f64) -> (f64, f64)>(
         }
         _ => {
             *state = st;
-            (f, false)
+            (last.0, false)
         }
     };
     StepOutcome {

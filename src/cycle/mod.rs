@@ -168,6 +168,17 @@ impl CycleTrace {
     }
 }
 
+/// The orbit of m cycles (2 <= m <= [`MAX_ORBIT_CYCLES`]) the march has settled
+/// into, if any, `past` the earlier cycles newest first: `now` repeats the cycle m
+/// back and the cycle before it the one m before that, to `tolerance`. (A slowly
+/// damped oscillation passes the first test long before it has settled, seldom
+/// both.)
+fn orbit(now: &CycleTrace, past: &[CycleTrace], p_scale: f64, tolerance: f64) -> Option<usize> {
+    let repeats = |a: &CycleTrace, b: &CycleTrace| a.difference(b, p_scale) <= tolerance;
+    (2..=MAX_ORBIT_CYCLES)
+        .find(|&m| past.len() > m && repeats(now, &past[m - 1]) && repeats(&past[0], &past[m]))
+}
+
 /// Result of a full cycle computation.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CycleResult {
@@ -926,18 +937,8 @@ fn run_periodic(case: &Case) -> CycleResult {
                 orbit_cycles = 1;
                 break;
             }
-            // Not periodic: has it settled into an orbit of m cycles? This cycle
-            // repeats the one m back, and the cycle before it the one m before
-            // that: a slowly damped oscillation passes the first test long before
-            // it has settled, seldom both.
-            let repeats =
-                |a: &CycleTrace, b: &CycleTrace| a.difference(b, p_scale) <= set.periodic_tolerance;
-            let orbit = (2..=MAX_ORBIT_CYCLES).find(|&m| {
-                past_cycles.len() > m
-                    && repeats(&now, &past_cycles[m - 1])
-                    && repeats(&past_cycles[0], &past_cycles[m])
-            });
-            if let Some(m) = orbit {
+            // Not periodic: has it settled into an orbit of m cycles?
+            if let Some(m) = orbit(&now, &past_cycles, p_scale, set.periodic_tolerance) {
                 orbit_cycles = m;
                 break;
             }
@@ -986,5 +987,38 @@ fn run_periodic(case: &Case) -> CycleResult {
         summary,
         diagnostics,
         circumferential: circ_record.map(CircumferentialTrace::finish),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A cycle whose FMEP is `fmep` (films, backs and blow-by equal).
+    fn trace(fmep: f64) -> CycleTrace {
+        CycleTrace {
+            films: vec![1e-6; 4],
+            fmep,
+            backs: vec![1e5; 4],
+            blowby: 0.0,
+        }
+    }
+
+    #[test]
+    fn an_orbit_must_repeat_over_two_cycles() {
+        let tol = 1e-4;
+        // A sustained 2-cycle orbit, newest first: 1, 2, 1, 2, then now = 2.
+        let past: Vec<CycleTrace> = [1.0, 2.0, 1.0, 2.0].map(trace).into();
+        assert_eq!(orbit(&trace(2.0), &past, 1e5, tol), Some(2));
+        // Seen once only (the cycle before now does not repeat its own two back).
+        let short: Vec<CycleTrace> = [1.0, 2.0].map(trace).into();
+        assert_eq!(orbit(&trace(2.0), &short, 1e5, tol), None);
+        // A damped alternation whose last lag-2 change is under the tolerance but
+        // the one before is not: not an orbit yet.
+        let damped: Vec<CycleTrace> = [1.0, 2.00005, 1.01, 2.2].map(trace).into();
+        assert_eq!(orbit(&trace(2.0), &damped, 1e5, tol), None);
+        // A 3-cycle orbit.
+        let three: Vec<CycleTrace> = [2.0, 1.0, 3.0, 2.0].map(trace).into();
+        assert_eq!(orbit(&trace(3.0), &three, 1e5, tol), Some(3));
     }
 }

@@ -104,7 +104,8 @@ pub struct Diagnostics {
     pub mean_newton_iterations_per_step: f64,
     /// 1: the last cycle repeats the one before it (periodic); m > 1: the march
     /// settled into an orbit of m cycles (the last two cycles repeat the ones m
-    /// cycles before them, not the ones before); 0: neither within `max_cycles`.
+    /// cycles before them, and the last does not repeat the one before it); 0:
+    /// neither within `max_cycles`.
     pub orbit_cycles: usize,
     /// Steps of the last cycle whose friction aided the ring's motion instead of
     /// resisting it (F V_p > [`AIDING_POWER_SHARE`] of the mean friction power).
@@ -237,6 +238,18 @@ pub fn summarise(steps: &[StepRecord], grid: &CrankGrid, case: &Case) -> CycleSu
     s
 }
 
+/// The largest of `xs` (0 for none), NaN if any is: a residual that is NaN must
+/// not pass for a small one.
+fn nan_max(xs: impl Iterator<Item = f64>) -> f64 {
+    xs.fold(0.0, |a: f64, b| {
+        if a.is_nan() || b.is_nan() {
+            f64::NAN
+        } else {
+            a.max(b)
+        }
+    })
+}
+
 /// Diagnostics of the periodic cycle.
 pub fn diagnose(
     steps: &[StepRecord],
@@ -282,17 +295,8 @@ pub fn diagnose(
         failed_steps: failed,
         fallback_steps: steps.iter().filter(|r| r.used_fallback).count(),
         // NaN-propagating: a NaN residual must not pass for a small one.
-        max_mass_balance_residual: steps.iter().map(|r| r.mass_balance_residual).fold(
-            0.0,
-            |a: f64, b| {
-                if a.is_nan() || b.is_nan() {
-                    f64::NAN
-                } else {
-                    a.max(b)
-                }
-            },
-        ),
-        max_load_residual: steps.iter().map(|r| r.load_residual).fold(0.0, f64::max),
+        max_mass_balance_residual: nan_max(steps.iter().map(|r| r.mass_balance_residual)),
+        max_load_residual: nan_max(steps.iter().map(|r| r.load_residual)),
         newton_iterations,
         mean_newton_iterations_per_step: newton_iterations as f64
             / (cycles * steps.len()).max(1) as f64,
@@ -303,9 +307,6 @@ pub fn diagnose(
             .map(|r| r.coupling_iterations)
             .max()
             .unwrap_or(0),
-        max_coupling_residual: steps
-            .iter()
-            .map(|r| r.coupling_residual)
-            .fold(0.0, f64::max),
+        max_coupling_residual: nan_max(steps.iter().map(|r| r.coupling_residual)),
     }
 }

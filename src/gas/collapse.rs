@@ -11,10 +11,11 @@
 //!
 //!   margin = (p_2 + p_e) - (p_1 + p_3)/2        [Pa]
 //!
-//! p_2 the groove (back) pressure, p_e the elastic pressure. While margin >= 0 a
-//! film exists that carries the ring ([`crate::cycle::load_balance`]: the film load
-//! falls monotonically towards b (p_1 + p_3)/2 as the gap opens). When it would be
-//! negative the ring is collapsed: it stands off the liner by a gas gap g_f, and
+//! p_2 the groove (back) pressure, p_e the elastic pressure. With seed 001's
+//! profile, margin >= 0 is where a film can carry the ring; where the film's cavity
+//! is vented by a higher trailing land it cannot even so, and the cycle then puts
+//! that land's pressure on the face (the face pressure below, src/cycle/face.rs).
+//! When the margin would be negative the ring is collapsed: it stands off the liner by a gas gap g_f, and
 //! the face is an orifice of area pi D g_f from the top land to the second land
 //! ([`super::pack`], orifice 8). Quasi-static closure (the ring's radial inertia is
 //! small against the gas forces): g_f opens until the face flow has raised the
