@@ -6,11 +6,17 @@
 //! [`crate::film::reynolds`]). Safe path, when the fast path does not converge: a
 //! bracketed root search on ln h_m (the bracket is widened from the last film until
 //! the load residual changes sign, then Illinois regula falsi), each trial solving
-//! the film at fixed h_m. The load residual decreases monotonically with h_m (the
-//! film and the asperities both carry less as the gap opens, and opening faster
-//! lowers the squeeze pressure), so the bracket exists unless the load lies outside
-//! what any film in the allowed range carries; that step is then reported as not
-//! converged, never hidden.
+//! the film at fixed h_m. The load residual mostly decreases with h_m (the film
+//! and the asperities both carry less as the gap opens, and opening faster lowers
+//! the squeeze pressure), so the bracket exists unless the load lies outside what
+//! any film in the allowed range carries; that step is then reported as not
+//! converged, never hidden. Not always: where the film's cavity is vented by a
+//! trailing land at the higher pressure, opening the gap lets that gas over more
+//! of the face and the film carries more, at every gap; the search then reports
+//! the ring pushed off the liner ([`StepOutcome::pushed_off`], [`super::face`]).
+//! The load may also jump where a node's cavity switches between the closed and
+//! the vented pressure: the search returns the converged film of smallest
+//! residual it met, if that balances the load.
 
 use crate::contact::GreenwoodTripp;
 use crate::film::{FilmSolver, FilmState, LoadTarget, StepConditions};
