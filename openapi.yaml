@@ -700,6 +700,42 @@ components:
             the running gap is `summary.hot_end_gap_mm`).
           maximum: 50
           minimum: 0.01
+        oil_ring_hot_gap_mm:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: |-
+            Oil ring: end gap in the running engine [mm] (the marine engine: the gas
+            model's one orifice for rings 3 and 4).
+          maximum: 50
+          minimum: 0.01
+        oil_ring_tension_n:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: |-
+            Oil ring: tangential tension of ring and expander [N] (the marine
+            engine: of rings 3 and 4, each).
+          maximum: 5000
+          minimum: 0.5
+        second_ring_hot_gap_mm:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: 'Second ring: end gap in the running engine [mm].'
+          maximum: 50
+          minimum: 0.01
+        second_ring_tension_n:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: 'Second ring: tangential tension [N].'
+          maximum: 5000
+          minimum: 0.5
         tension_n:
           type:
           - number
@@ -787,6 +823,7 @@ components:
       - friction_aiding_work_share
       - failed_work_share
       - valid
+      - pack_failed_steps
       properties:
         converged:
           type: boolean
@@ -893,6 +930,20 @@ components:
             1: periodic; m > 1: an orbit of m cycles (the figures are of its last
             cycle); 0: neither within `solver.max_cycles`.
           minimum: 0
+        pack_failed_steps:
+          type: integer
+          description: |-
+            Steps of the last cycle at which a face of a ring below the top ring did
+            not converge (counted against `valid` and `converged`).
+          minimum: 0
+        pack_max_mass_balance_residual:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: |-
+            Largest film mass-balance residual of the faces of the rings below the
+            top ring (last cycle; relative).
         periodicity_residual:
           type:
           - number
@@ -1061,6 +1112,13 @@ components:
           - type: 'null'
           - $ref: '#/components/schemas/EngineOut'
             description: The engine's sums (with `operating.engine`).
+        pack:
+          type: array
+          items:
+            $ref: '#/components/schemas/PackRingOut'
+          description: |-
+            Each ring below the top ring over the cycle (second, oil; the marine
+            engine: second, third, fourth).
         preset:
           type: string
           description: Preset used.
@@ -1072,6 +1130,23 @@ components:
           - type: 'null'
           - $ref: '#/components/schemas/TracesOut'
             description: Traces (when asked for).
+    FacePreset:
+      type: object
+      description: |-
+        The face of a ring (or of one land of an oil ring), a parabolic barrel
+        (boundary units; see [`crate::ring::BarrelProfile`]).
+      required:
+      - crown_height_um
+      - barrel_offset_um
+      properties:
+        barrel_offset_um:
+          type: number
+          format: double
+          description: Apex offset from the face centre [um], + toward the chamber.
+        crown_height_um:
+          type: number
+          format: double
+          description: Crown height over the half width [um].
     FidelityInput:
       type: string
       description: Fidelity names.
@@ -1262,6 +1337,39 @@ components:
           type: number
           format: double
           description: Pushed ahead of the ring to TDC, onto the top land [mg/cycle].
+    LowerRingsPreset:
+      oneOf:
+      - type: object
+        description: A twin-land oil control ring below the third land.
+        required:
+        - oil_ring
+        properties:
+          oil_ring:
+            $ref: '#/components/schemas/OilRingPreset'
+            description: A twin-land oil control ring below the third land.
+      - type: object
+        description: |-
+          Compression rings like the second ring (section, tension, face), the
+          first below the third land, each next one a third land's height below
+          the one before (the marine engine's rings 3 and 4).
+        required:
+        - compression_rings
+        properties:
+          compression_rings:
+            type: object
+            description: |-
+              Compression rings like the second ring (section, tension, face), the
+              first below the third land, each next one a third land's height below
+              the one before (the marine engine's rings 3 and 4).
+            required:
+            - count
+            properties:
+              count:
+                type: integer
+                format: int32
+                description: How many.
+                minimum: 0
+      description: The rings below the second ring.
     Method:
       type: string
       description: Optimisation methods.
@@ -1404,6 +1512,38 @@ components:
           maximum: 1000
           minimum: 41
       additionalProperties: false
+    OilRingPreset:
+      type: object
+      description: |-
+        A twin-land oil control ring: two narrow lands pressed on the liner by an
+        expander (a coil spring or a U-flex), their contact pressure the ring's
+        tangential tension over the lands' width, 2 F_t / (D (b_1 + b_2)).
+      required:
+      - axial_height_mm
+      - tension_n
+      - land_width_mm
+      - land_spacing_mm
+      - land_face
+      properties:
+        axial_height_mm:
+          type: number
+          format: double
+          description: Axial height of the ring [mm].
+        land_face:
+          $ref: '#/components/schemas/FacePreset'
+          description: Each land's face.
+        land_spacing_mm:
+          type: number
+          format: double
+          description: Distance between the lands' centres [mm].
+        land_width_mm:
+          type: number
+          format: double
+          description: Axial width of each land's running face [mm].
+        tension_n:
+          type: number
+          format: double
+          description: Tangential tension of ring and expander together [N].
     OperatingInput:
       type: object
       description: The operating point, boundary units.
@@ -1697,6 +1837,10 @@ components:
             - tension_n
             - end_gap_mm
             - crown_height_um
+            - second_ring_tension_n
+            - second_ring_hot_gap_mm
+            - oil_ring_tension_n
+            - oil_ring_hot_gap_mm
           minProperties: 1
       additionalProperties: false
     OptimisationResult:
@@ -1781,7 +1925,10 @@ components:
       - second_ring_axial_height_mm
       - second_ring_radial_width_mm
       - second_ring_hot_gap_mm
+      - second_ring_tension_n
+      - second_ring_face
       - oil_ring_hot_gap_mm
+      - lower_rings
       - discharge_coefficient
       - piston_temperature_c
       - top_ring_temperature_c
@@ -1829,6 +1976,9 @@ components:
           type: number
           format: double
           description: Thermal expansion coefficient of the liner [1/K].
+        lower_rings:
+          $ref: '#/components/schemas/LowerRingsPreset'
+          description: 'The rings below the second: an oil control ring, or compression rings.'
         oil_ring_hot_gap_mm:
           type: number
           format: double
@@ -1853,6 +2003,11 @@ components:
           type: number
           format: double
           description: 'Second ring: axial height [mm].'
+        second_ring_face:
+          $ref: '#/components/schemas/FacePreset'
+          description: |-
+            Second ring: the face, a barrel (a taper-faced ring as a barrel whose apex
+            sits near the lower edge).
         second_ring_hot_gap_mm:
           type: number
           format: double
@@ -1861,6 +2016,10 @@ components:
           type: number
           format: double
           description: 'Second ring: radial width [mm].'
+        second_ring_tension_n:
+          type: number
+          format: double
+          description: 'Second ring: tangential tension [N].'
         side_clearance_um:
           type: array
           items:
@@ -1871,6 +2030,111 @@ components:
           type: number
           format: double
           description: Running temperature of the top ring, for its thermal gap closure [C].
+    PackRingOut:
+      type: object
+      description: One ring below the top ring over the cycle.
+      required:
+      - ring
+      - fmep_kpa
+      - friction_power_w
+      - min_film_um
+      - min_film_crank_deg
+      - peak_friction_n
+      - peak_friction_crank_deg
+      - boundary_friction_share
+      - failed_steps
+      - fallback_steps
+      properties:
+        boundary_friction_share:
+          type: number
+          format: double
+          description: Boundary share of its friction work [-].
+        failed_steps:
+          type: integer
+          description: Steps at which a face's film did not converge (last cycle).
+          minimum: 0
+        fallback_steps:
+          type: integer
+          description: Steps that needed the bracketed fallback (last cycle).
+          minimum: 0
+        fmep_kpa:
+          type: number
+          format: double
+          description: Friction work per cycle over one cylinder's swept volume [kPa].
+        friction_power_w:
+          type: number
+          format: double
+          description: Cycle-mean friction power [W].
+        min_film_crank_deg:
+          type: number
+          format: double
+          description: Where [deg].
+        min_film_um:
+          type: number
+          format: double
+          description: Smallest minimum film of its faces [um].
+        peak_friction_crank_deg:
+          type: number
+          format: double
+          description: Where [deg].
+        peak_friction_n:
+          type: number
+          format: double
+          description: Largest |friction| of the ring [N].
+        ring:
+          type: string
+          description: '`second`, `oil`, `third` or `fourth`.'
+    PackRingTraceOut:
+      type: object
+      description: One ring below the top ring, per crank step (the steps of `traces`).
+      required:
+      - ring
+      - friction_n
+      - friction_power_w
+      - min_film_um
+      - above_pressure_bar
+      - back_pressure_bar
+      - below_pressure_bar
+      properties:
+        above_pressure_bar:
+          type: array
+          items:
+            type: number
+            format: double
+          description: Above the ring (the land above it) [bar].
+        back_pressure_bar:
+          type: array
+          items:
+            type: number
+            format: double
+          description: Behind the ring (its groove) [bar].
+        below_pressure_bar:
+          type: array
+          items:
+            type: number
+            format: double
+          description: Below the ring [bar].
+        friction_n:
+          type: array
+          items:
+            type: number
+            format: double
+          description: Friction on the ring (its faces together), + toward the head [N].
+        friction_power_w:
+          type: array
+          items:
+            type: number
+            format: double
+          description: '[W]'
+        min_film_um:
+          type: array
+          items:
+            type: number
+            format: double
+          description: Smallest minimum film of its faces [um].
+        ring:
+          type: string
+          description: '`second`, `oil`, `third` or `fourth`.'
     ParetoRequest:
       type: object
       description: A two-objective front.
@@ -2033,6 +2297,10 @@ components:
       - tension_n
       - end_gap_mm
       - crown_height_um
+      - second_ring_tension_n
+      - second_ring_hot_gap_mm
+      - oil_ring_tension_n
+      - oil_ring_hot_gap_mm
       properties:
         axial_height_mm:
           type: number
@@ -2052,6 +2320,26 @@ components:
           description: |-
             Cold end gap [mm] (the gap as cut and measured in the ring's check gauge;
             the running gap is `summary.hot_end_gap_mm`).
+        oil_ring_hot_gap_mm:
+          type: number
+          format: double
+          description: |-
+            Oil ring: end gap in the running engine [mm] (the marine engine: the gas
+            model's one orifice for rings 3 and 4).
+        oil_ring_tension_n:
+          type: number
+          format: double
+          description: |-
+            Oil ring: tangential tension of ring and expander [N] (the marine
+            engine: of rings 3 and 4, each).
+        second_ring_hot_gap_mm:
+          type: number
+          format: double
+          description: 'Second ring: end gap in the running engine [mm].'
+        second_ring_tension_n:
+          type: number
+          format: double
+          description: 'Second ring: tangential tension [N].'
         tension_n:
           type: number
           format: double
@@ -2279,6 +2567,14 @@ components:
       - ring_hc_g_per_h
       - ring_nox_g_per_h
       - crevice_unburnt_mg_per_cycle
+      - pack_fmep_kpa
+      - pack_friction_power_w
+      - second_ring_fmep_kpa
+      - second_ring_friction_power_w
+      - second_ring_min_film_um
+      - oil_ring_fmep_kpa
+      - oil_ring_friction_power_w
+      - oil_ring_min_film_um
     SummaryOut:
       type: object
       description: Headline figures of the periodic cycle.
@@ -2296,6 +2592,8 @@ components:
       - mid_stroke_film_um
       - max_film_pressure_bar
       - hot_end_gap_mm
+      - pack_fmep_kpa
+      - pack_friction_power_w
       properties:
         blowby_l_per_min:
           type:
@@ -2407,6 +2705,40 @@ components:
           type: number
           format: double
           description: Smallest h_m / sigma [-].
+        oil_ring_fmep_kpa:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: |-
+            The oil ring's friction work per cycle over the swept volume [kPa] (its
+            two lands; the marine engine: rings 3 and 4 together).
+        oil_ring_friction_power_w:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: |-
+            The oil ring's cycle-mean friction power [W] (the marine engine: rings 3
+            and 4).
+        oil_ring_min_film_um:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: |-
+            The oil ring's smallest minimum film, of either land [um] (the marine
+            engine: of rings 3 and 4).
+        pack_fmep_kpa:
+          type: number
+          format: double
+          description: |-
+            Friction work per cycle of the whole pack (top ring and every ring below
+            it) over one cylinder's swept volume [kPa]; `fmep_kpa` is the top ring's.
+        pack_friction_power_w:
+          type: number
+          format: double
+          description: Cycle-mean friction power of the whole pack [W].
         peak_friction_crank_deg:
           type: number
           format: double
@@ -2451,6 +2783,24 @@ components:
           - 'null'
           format: double
           description: NOx from that fuel [g/h].
+        second_ring_fmep_kpa:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: The second ring's friction work per cycle over the swept volume [kPa].
+        second_ring_friction_power_w:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: The second ring's cycle-mean friction power [W].
+        second_ring_min_film_um:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: The second ring's smallest minimum film [um].
         total_loss_power_w:
           type:
           - number
@@ -2648,6 +2998,13 @@ components:
             type: number
             format: double
           description: '[um]'
+        pack:
+          type: array
+          items:
+            $ref: '#/components/schemas/PackRingTraceOut'
+          description: |-
+            Each ring below the top ring: its friction, film and the pressures
+            around it.
         piston_velocity_m_per_s:
           type: array
           items:

@@ -75,6 +75,22 @@ pub enum GasRule {
     },
 }
 
+impl GasRule {
+    /// The crankcase (or scavenge-space) pressure [Pa].
+    pub fn crankcase_pressure_pa(&self) -> f64 {
+        match self {
+            GasRule::Coupled {
+                crankcase_pressure_pa,
+                ..
+            }
+            | GasRule::Uncoupled {
+                crankcase_pressure_pa,
+                ..
+            } => *crankcase_pressure_pa,
+        }
+    }
+}
+
 /// Numerical settings of the cycle.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SolverSettings {
@@ -198,6 +214,56 @@ pub struct Circumferential {
     pub table: Option<crate::cycle::circumferential::RingStations>,
 }
 
+/// A ring of the pack below the top ring, by its place (what the response names
+/// it by).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum PackRingKind {
+    /// The second ring.
+    Second,
+    /// The oil control ring (its lands together).
+    Oil,
+    /// A third compression ring (the marine engine).
+    Third,
+    /// A fourth compression ring (the marine engine).
+    Fourth,
+}
+
+impl PackRingKind {
+    /// The ring's name (as the response gives it).
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Second => "second",
+            Self::Oil => "oil",
+            Self::Third => "third",
+            Self::Fourth => "fourth",
+        }
+    }
+}
+
+/// One running face of a ring below the top ring: a compression ring's face, or
+/// one land of an oil ring (see [`crate::cycle::pack_rings`]). SI.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PackLand {
+    /// The ring it belongs to.
+    pub ring: PackRingKind,
+    /// The face across its axial width b (the land's width for an oil ring).
+    pub profile: BarrelProfile,
+    /// Elastic pressure on the face, 2 F_t / (D sum b) over all the ring's
+    /// lands [Pa].
+    pub elastic_pressure_pa: f64,
+    /// Distance of the face's centre below the top ring's face centre [m].
+    pub depth_below_top_m: f64,
+    /// Circumferential length of the face in contact, pi D - g_hot [m].
+    pub face_length_m: f64,
+    /// The pack's volumes above the face, behind the ring and below the face
+    /// ([`crate::gas::pack::Node`]).
+    pub above: crate::gas::pack::Node,
+    /// See `above`.
+    pub back: crate::gas::pack::Node,
+    /// See `above`.
+    pub below: crate::gas::pack::Node,
+}
+
 /// One case: everything the cycle needs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Case {
@@ -215,6 +281,9 @@ pub struct Case {
     pub profile: BarrelProfile,
     /// Ring tension and section.
     pub ring: RingElastic,
+    /// The faces of the rings below the top ring, each a film of its own
+    /// (empty: the top ring alone).
+    pub pack_lands: Vec<PackLand>,
     /// Surface pair.
     pub surfaces: Surfaces,
     /// `Some`: the circumferential (`2d`) fidelity; `None`: axisymmetric (`1d`).

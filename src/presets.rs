@@ -163,9 +163,16 @@ pub struct PackPreset {
     pub second_ring_radial_width_mm: f64,
     /// Second ring: end gap in the running engine [mm].
     pub second_ring_hot_gap_mm: f64,
+    /// Second ring: tangential tension [N].
+    pub second_ring_tension_n: f64,
+    /// Second ring: the face, a barrel (a taper-faced ring as a barrel whose apex
+    /// sits near the lower edge).
+    pub second_ring_face: FacePreset,
     /// Oil ring (or the rings below the second, lumped): end gap in the running
     /// engine [mm].
     pub oil_ring_hot_gap_mm: f64,
+    /// The rings below the second: an oil control ring, or compression rings.
+    pub lower_rings: LowerRingsPreset,
     /// Discharge coefficient of every orifice [-].
     pub discharge_coefficient: f64,
     /// Piston temperature, the temperature of the gas in the crevices [C].
@@ -184,6 +191,51 @@ pub struct PackPreset {
     pub seated_flank_gap_um: f64,
     /// Clearance at which the ring touches a flank (the flanks' roughness) [um].
     pub flank_contact_gap_um: f64,
+}
+
+/// The face of a ring (or of one land of an oil ring), a parabolic barrel
+/// (boundary units; see [`crate::ring::BarrelProfile`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+pub struct FacePreset {
+    /// Crown height over the half width [um].
+    pub crown_height_um: f64,
+    /// Apex offset from the face centre [um], + toward the chamber.
+    pub barrel_offset_um: f64,
+}
+
+/// A twin-land oil control ring: two narrow lands pressed on the liner by an
+/// expander (a coil spring or a U-flex), their contact pressure the ring's
+/// tangential tension over the lands' width, 2 F_t / (D (b_1 + b_2)).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+pub struct OilRingPreset {
+    /// Axial height of the ring [mm].
+    pub axial_height_mm: f64,
+    /// Tangential tension of ring and expander together [N].
+    pub tension_n: f64,
+    /// Axial width of each land's running face [mm].
+    pub land_width_mm: f64,
+    /// Distance between the lands' centres [mm].
+    pub land_spacing_mm: f64,
+    /// Each land's face.
+    pub land_face: FacePreset,
+}
+
+/// The rings below the second ring.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(rename_all = "snake_case")]
+pub enum LowerRingsPreset {
+    /// A twin-land oil control ring below the third land.
+    OilRing(OilRingPreset),
+    /// Compression rings like the second ring (section, tension, face), the
+    /// first below the third land, each next one a third land's height below
+    /// the one before (the marine engine's rings 3 and 4).
+    CompressionRings {
+        /// How many.
+        count: u8,
+    },
 }
 
 /// Mixture, timing and fuel of a spark-ignition preset (boundary units).
@@ -261,6 +313,17 @@ pub struct Preset {
     pub cda: Option<CdaPreset>,
     /// Every modelling choice the seeds do not fix.
     pub notes: &'static [&'static str],
+}
+
+impl Preset {
+    /// The tension of the rings below the second: the oil ring's, or that of
+    /// the compression rings that copy the second ring [N].
+    pub fn lower_ring_tension_n(&self) -> f64 {
+        match self.pack.lower_rings {
+            LowerRingsPreset::OilRing(o) => o.tension_n,
+            LowerRingsPreset::CompressionRings { .. } => self.pack.second_ring_tension_n,
+        }
+    }
 }
 
 /// Seed 000 Table 1 lubricant ("SAE 10W40" of Turnbull et al.): 59.99 mPa s and
@@ -409,7 +472,22 @@ pub fn turnbull2021_si() -> Preset {
             second_ring_axial_height_mm: 1.5,
             second_ring_radial_width_mm: 3.5,
             second_ring_hot_gap_mm: 0.50,
+            second_ring_tension_n: 9.0,
+            second_ring_face: FacePreset {
+                crown_height_um: 10.0,
+                barrel_offset_um: -500.0,
+            },
             oil_ring_hot_gap_mm: 0.80,
+            lower_rings: LowerRingsPreset::OilRing(OilRingPreset {
+                axial_height_mm: 2.5,
+                tension_n: 25.0,
+                land_width_mm: 0.25,
+                land_spacing_mm: 1.5,
+                land_face: FacePreset {
+                    crown_height_um: 1.0,
+                    barrel_offset_um: 0.0,
+                },
+            }),
             discharge_coefficient: 0.7,
             piston_temperature_c: 200.0,
             top_ring_temperature_c: 170.0,
@@ -448,6 +526,8 @@ pub fn turnbull2021_si() -> Preset {
             "Roughness: Table 1 gives xi kappa sigma and sigma/kappa but not sigma; 0.12 um (ring) and 0.35 um (plateau-honed liner) assumed, composite 0.37 um.",
             "Crown height 8 um over the half-width and a symmetric barrel: not in the seed; a typical barrel for a 1.15 mm top ring.",
             "Eyring stress 2 MPa: the value the seed's group uses; not in Table 1.",
+            "Second ring (a film of its own): 9 N tension (elastic pressure 0.135 MPa), a taper-faced scraper modelled as a barrel whose apex sits 0.25 mm above the lower edge (crown 10 um over the half width: 1.1 um at the lower edge, 28 um at the upper); assumed, typical of a 1.5 mm Napier or taper second ring.",
+            "Oil ring: a twin-land 2.5 mm ring with a coil expander, 25 N tension on two 0.25 mm lands 1.5 mm apart (contact pressure 1.12 MPa), each land crowned 1 um; assumed, typical of an 89 mm passenger-car oil ring (15-30 N).",
         ],
     }
 }
@@ -512,7 +592,22 @@ pub fn diesel_95x117() -> Preset {
             second_ring_axial_height_mm: 2.0,
             second_ring_radial_width_mm: 4.0,
             second_ring_hot_gap_mm: 0.50,
+            second_ring_tension_n: 15.0,
+            second_ring_face: FacePreset {
+                crown_height_um: 12.0,
+                barrel_offset_um: -650.0,
+            },
             oil_ring_hot_gap_mm: 0.40,
+            lower_rings: LowerRingsPreset::OilRing(OilRingPreset {
+                axial_height_mm: 3.0,
+                tension_n: 40.0,
+                land_width_mm: 0.3,
+                land_spacing_mm: 1.8,
+                land_face: FacePreset {
+                    crown_height_um: 1.0,
+                    barrel_offset_um: 0.0,
+                },
+            }),
             discharge_coefficient: 0.7,
             piston_temperature_c: 250.0,
             top_ring_temperature_c: 200.0,
@@ -536,6 +631,8 @@ pub fn diesel_95x117() -> Preset {
             "Cylinder pressure: seed 001 Fig. 4 gives curves without numbers; a single-zone Wiebe model at 120 bar peak, compression ratio 17.5, assumed.",
             "Liner temperature: not given; linear 180 C (TDC) to 130 C (BDC) assumed, below the 200 C top-ring temperature of Table 2 (SAE 20W40 then has 5.2 mPa s at 160 C, as Table 3).",
             "Default 4000 rpm with SAE 20W40: the case of seed 001 Figs. 10-11.",
+            "Second ring (a film of its own): 15 N tension (0.16 MPa), a taper-faced scraper modelled as a barrel whose apex sits 0.35 mm above the lower edge (crown 12 um over the half width); assumed.",
+            "Oil ring: seed 001 models a top, a second and an oil ring (Figs. 11-13) without their data; a twin-land 3 mm ring, 40 N on two 0.3 mm lands 1.8 mm apart (1.4 MPa), each land crowned 1 um, assumed (typical of a 95 mm diesel oil ring).",
         ],
     }
 }
@@ -601,7 +698,13 @@ pub fn wolff_marine_2s() -> Preset {
             second_ring_axial_height_mm: 16.0,
             second_ring_radial_width_mm: 18.0,
             second_ring_hot_gap_mm: 2.5,
+            second_ring_tension_n: 700.0,
+            second_ring_face: FacePreset {
+                crown_height_um: 20.0,
+                barrel_offset_um: 0.0,
+            },
             oil_ring_hot_gap_mm: 2.5,
+            lower_rings: LowerRingsPreset::CompressionRings { count: 2 },
             discharge_coefficient: 0.7,
             piston_temperature_c: 250.0,
             top_ring_temperature_c: 220.0,
@@ -623,6 +726,7 @@ pub fn wolff_marine_2s() -> Preset {
             "Ring 16 x 18 mm, tension 700 N (elastic pressure 0.15 MPa), crown 20 um: not in the seed (Fig. 5 shows the asymmetric barrel without numbers).",
             "Oil: an SAE 50 class cylinder oil (200 mPa s at 40 C, 18 mPa s at 100 C); the seed gives no oil data.",
             "Liner temperature: linear 200 C (TDC) to 100 C (BDC) assumed.",
+            "Rings 2, 3 and 4 (each a film of its own): the top ring's 16 x 18 mm section, 700 N and a symmetric 20 um barrel, assumed (seed 002 Fig. 2 has four compression rings, no oil ring: the cylinder is lubricated through the liner); ring 4 sits a third land's height (25 mm) below ring 3. The gas model lumps rings 3 and 4 into one orifice; ring 3's film takes the third land's pressure above and the scavenge space's below, ring 4's the scavenge space's on both sides.",
         ],
     }
 }

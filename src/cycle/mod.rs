@@ -30,6 +30,9 @@
 //! * [`track`]: one film track and its time history.
 //! * [`circumferential`]: the `2d` stations, the ring's conformity, the common
 //!   load balance of all stations.
+//! * [`pack_rings`]: the films of the rings below the top ring (second ring,
+//!   oil ring lands, the marine engine's rings 3 and 4), stepped with the top
+//!   ring's pressures.
 
 pub mod budget;
 pub mod circumferential;
@@ -38,6 +41,7 @@ pub mod face;
 pub mod gas_rule;
 pub mod liner_oil;
 pub mod load_balance;
+pub mod pack_rings;
 pub mod predictor;
 pub mod ring_film;
 pub mod stepper;
@@ -135,6 +139,11 @@ pub struct StepRecord {
 pub struct CycleResult {
     /// The last (periodic) cycle, one record per crank step.
     pub steps: Vec<StepRecord>,
+    /// The faces of the rings below the top ring over the last cycle, face by
+    /// face in the order of [`Case::pack_lands`], one record per crank step.
+    pub pack: Vec<Vec<pack_rings::LandStep>>,
+    /// The cycle figures of each ring below the top ring.
+    pub pack_summary: Vec<summary::RingSummary>,
     /// Cycle integrals.
     pub summary: CycleSummary,
     /// Convergence and accuracy figures.
@@ -255,6 +264,8 @@ pub fn work_estimate(case: &Case) -> f64 {
         None => (film, 0.0),
         Some(c) => (film * 2.0 * c.stations as f64, 2.0e5),
     };
+    // The faces of the rings below the top ring: a 1D film each.
+    let film = film + steps * n * (1.0 + n / 250.0) * case.pack_lands.len() as f64;
     // A deactivated cylinder whose charge the cycle settles runs twice.
     let runs = if case.trapped_charge.is_some() {
         2.0
@@ -286,8 +297,14 @@ pub fn contact_law(case: &Case) -> GreenwoodTripp {
 /// The film solver of the case: the grid over the ring face, the solver settings
 /// and the flow-factor roughness.
 pub fn film_solver(case: &Case) -> FilmSolver {
+    film_solver_for(case, &case.profile)
+}
+
+/// The film solver of a face `profile` under the case's settings and surfaces
+/// (the top ring's, or a ring's below it: [`pack_rings`]).
+pub fn film_solver_for(case: &Case, profile: &crate::ring::BarrelProfile) -> FilmSolver {
     let set = &case.solver;
-    let profile = case.profile;
+    let profile = *profile;
     let grid = FilmGrid::new(set.axial_nodes, profile.x_min(), profile.x_max(), |x| {
         profile.height(x)
     });

@@ -44,6 +44,7 @@ use super::face;
 use super::gas_rule::{self, RingPressures};
 use super::liner_oil::LinerOil;
 use super::load_balance::StepOutcome;
+use super::pack_rings::{LandStep, NodePressures, PackFilms, PackMotion, PackRings};
 use super::ring_film::{Axisymmetric, FilmStep, Films, Recorded, RingFilm, Stations};
 use super::track::{Common, Track};
 use super::{
@@ -92,6 +93,8 @@ pub struct CycleTrace {
     pub backs: Vec<f64>,
     /// Gas into the crankcase over the cycle [kg].
     pub blowby: f64,
+    /// Friction work of the rings below the top ring [J] (0 without them).
+    pub pack_fmep: f64,
 }
 
 impl CycleTrace {
@@ -108,6 +111,9 @@ impl CycleTrace {
         }
         if self.blowby != 0.0 {
             r = r.max(((self.blowby - other.blowby) / self.blowby).abs());
+        }
+        if self.pack_fmep != 0.0 {
+            r = r.max(((self.pack_fmep - other.pack_fmep) / self.pack_fmep).abs());
         }
         r
     }
@@ -154,6 +160,8 @@ impl Periodicity {
 struct Records {
     /// This cycle's steps (those not yet marched: the last cycle's).
     steps: Vec<StepRecord>,
+    /// The lower rings' faces at this cycle's steps, face by face.
+    pack: Vec<Vec<LandStep>>,
     /// `2d`: the circumferential film and conformity of this cycle.
     trace: Option<CircumferentialTrace>,
     /// Gas the pack held at the start of this cycle [kg].
@@ -175,9 +183,10 @@ struct Records {
 }
 
 impl Records {
-    fn new(n_steps: usize, trace: Option<CircumferentialTrace>) -> Self {
+    fn new(n_steps: usize, lands: usize, trace: Option<CircumferentialTrace>) -> Self {
         Self {
             steps: vec![StepRecord::default(); n_steps],
+            pack: vec![vec![LandStep::default(); n_steps]; lands],
             trace,
             gas_mass_at_start: 0.0,
             liner_at_start: 0.0,
@@ -207,6 +216,8 @@ struct March {
     leak_back_pa: f64,
     /// The face load of the gas model's collapse balance ([`face`]).
     face_load: FaceLoad,
+    /// The films of the rings below the top ring.
+    pack: PackFilms,
 }
 
 /// Everything the march carries from step to step and cycle to cycle (see the
@@ -239,6 +250,8 @@ pub enum StartMismatch {
     Stations,
     /// Another cavitation model.
     Cavitation,
+    /// Another ring pack below the top ring.
+    PackRings,
     /// The gas model coupled in one and not in the other.
     GasModel,
     /// The liner's oil tracked in one and not the other, or another supply or
@@ -255,6 +268,7 @@ impl std::fmt::Display for StartMismatch {
             Self::FilmNodes => "another film node count",
             Self::Stations => "another fidelity or station count",
             Self::Cavitation => "another cavitation model",
+            Self::PackRings => "another ring pack below the top ring",
             Self::GasModel => "another gas model",
             Self::LinerOil => "another liner oil model, supply or stroke",
             Self::MidCycle => "a state in the middle of a cycle",
@@ -377,6 +391,9 @@ pub struct Cycle<'a> {
     spin_up: usize,
     /// What the march may spend, and the caller's flag ([`budget`]).
     budget: Option<&'a Budget>,
+    /// The rings below the top ring, and a step's records of their faces.
+    pack: PackRings<'a>,
+    pack_out: Vec<LandStep>,
 }
 
 impl<'a> Cycle<'a> {
@@ -415,6 +432,8 @@ impl<'a> Cycle<'a> {
             per_track: vec![FrictionPerLength::default(); count],
             trajectory: Trajectory::default(),
             budget: None,
+            pack: PackRings::new(case),
+            pack_out: vec![LandStep::default(); case.pack_lands.len()],
         }
     }
 
@@ -495,6 +514,7 @@ impl<'a> Cycle<'a> {
             friction_guess: 0.0,
             leak_back_pa: 0.0,
             face_load: FaceLoad::LINEAR,
+            pack: self.pack.cold(p0, self.grid.dt[0]),
         };
         CycleState {
             node: 0,
@@ -507,7 +527,11 @@ impl<'a> Cycle<'a> {
     }
 
     fn new_records(&self) -> Records {
-        Records::new(self.grid.len(), self.film.trace(self.case, &self.grid))
+        Records::new(
+            self.grid.len(),
+            self.case.pack_lands.len(),
+            self.film.trace(self.case, &self.grid),
+        )
     }
 
     /// The gas pack at crank 0 of a cold start: uniform at the crankcase pressure
@@ -580,6 +604,7 @@ impl<'a> Cycle<'a> {
                 StartMismatch::GasModel,
             ),
             (liner_ok, StartMismatch::LinerOil),
+            (self.pack.fits(&from.march.pack), StartMismatch::PackRings),
         ];
         match checks.iter().find(|(ok, _)| !ok) {
             Some((_, why)) => Err(*why),
@@ -642,6 +667,7 @@ impl<'a> Cycle<'a> {
         }
         let record = self.finish_step(state, &at, dt_eff, &pass);
         state.records.steps[at.k] = record;
+        self.pack_step(state, &at, &pass);
         state.node += 1;
         if state.node == self.grid.len() {
             state.node = 0;
@@ -1064,6 +1090,52 @@ impl<'a> Cycle<'a> {
         )
     }
 
+    /// Step the rings below the top ring with the pressures of the step the top
+    /// ring's coupling settled on.
+    fn pack_step(&mut self, state: &mut CycleState, at: &Node, pass: &Pass) {
+        if self.pack_out.is_empty() {
+            return;
+        }
+        let p = match (&self.gas, &pass.gas_end) {
+            (Some(g), Some(st)) => NodePressures {
+                cylinder: at.p_cyl,
+                volumes: st.p_pa,
+                crankcase: g.crankcase_pa,
+            },
+            // The uncoupled rule: the top ring's pressures above and behind it
+            // on the top land and its groove, the pressure below it on the
+            // second land and groove, the crankcase's below the second ring.
+            _ => {
+                let cc = self.case.gas.crankcase_pressure_pa();
+                let pr = &pass.pr;
+                NodePressures {
+                    cylinder: at.p_cyl,
+                    volumes: [pr.above_pa, pr.back_pa, pr.below_pa, pr.below_pa, cc],
+                    crankcase: cc,
+                }
+            }
+        };
+        let motion = PackMotion {
+            s_before: at.s_before,
+            s: at.s,
+            dt: at.dt,
+            dt_before: at.dt_before,
+            u: at.u,
+            vp: at.vp,
+        };
+        self.pack.step(
+            &mut state.march.pack,
+            &motion,
+            &p,
+            &self.law,
+            self.budget,
+            &mut self.pack_out,
+        );
+        for (rec, out) in state.records.pack.iter_mut().zip(&self.pack_out) {
+            rec[at.k] = *out;
+        }
+    }
+
     /// The cycle just marched: its gas mass balance, and the verdict on it
     /// against the cycles before.
     fn end_cycle(&self, state: &mut CycleState) {
@@ -1083,6 +1155,11 @@ impl<'a> Cycle<'a> {
             fmep: summary::friction_work(steps, &self.grid),
             backs: steps.iter().map(|r| r.back_pressure_pa).collect(),
             blowby: steps.iter().map(|r| r.gas_out_kg).sum(),
+            pack_fmep: r
+                .pack
+                .iter()
+                .map(|land| summary::land_friction_work(land, &self.grid))
+                .sum(),
         };
         let p_scale = steps
             .iter()
@@ -1125,8 +1202,18 @@ impl<'a> Cycle<'a> {
         // Reynolds and half-Sommerfeld do not conserve mass through rupture: their
         // balance is not a measure of the solve.
         let conserving = matches!(case.solver.cavitation, Cavitation::Jfo | Cavitation::Open);
+        let pack = summary::pack_summary(&case.pack_lands, &r.pack, &self.grid, case);
+        diagnostics.pack_failed_steps = pack.iter().map(|p| p.failed_steps).sum();
+        diagnostics.pack_max_mass_balance_residual =
+            summary::nan_max(pack.iter().map(|p| p.max_mass_balance_residual));
+        let pack_ok = diagnostics.pack_failed_steps == 0
+            && (!conserving
+                || diagnostics.pack_max_mass_balance_residual
+                    <= summary::VALID_MASS_BALANCE_RESIDUAL);
+        diagnostics.converged &= diagnostics.pack_failed_steps == 0;
         diagnostics.valid = diagnostics.valid
             && orbit_cycles > 0
+            && pack_ok
             && (!conserving
                 || diagnostics.max_mass_balance_residual <= summary::VALID_MASS_BALANCE_RESIDUAL);
         if self.gas.is_some() {
@@ -1134,6 +1221,8 @@ impl<'a> Cycle<'a> {
         }
         CycleResult {
             steps: r.steps.clone(),
+            pack: r.pack.clone(),
+            pack_summary: pack,
             summary,
             diagnostics,
             circumferential: r.trace.clone().map(CircumferentialTrace::finish),
@@ -1214,6 +1303,7 @@ mod tests {
             fmep,
             backs: vec![1e5; 4],
             blowby: 0.0,
+            pack_fmep: 0.0,
         }
     }
 

@@ -125,6 +125,11 @@ pub struct Diagnostics {
     pub valid: bool,
     /// With a given oil supply: the oil on the liner over the last cycle.
     pub liner_oil: Option<LinerOilBalance>,
+    /// Steps of the last cycle at which a face of a ring below the top ring did
+    /// not converge (also counted against `valid` and `converged`).
+    pub pack_failed_steps: usize,
+    /// Largest film mass-balance residual of those faces (relative).
+    pub pack_max_mass_balance_residual: f64,
 }
 
 /// The oil the ring met, took and left over the last cycle
@@ -270,7 +275,7 @@ pub fn summarise(steps: &[StepRecord], grid: &CrankGrid, case: &Case) -> CycleSu
 
 /// The largest of `xs` (0 for none), NaN if any is: a residual that is NaN must
 /// not pass for a small one.
-fn nan_max(xs: impl Iterator<Item = f64>) -> f64 {
+pub(crate) fn nan_max(xs: impl Iterator<Item = f64>) -> f64 {
     xs.fold(0.0, |a: f64, b| {
         if a.is_nan() || b.is_nan() {
             f64::NAN
@@ -278,6 +283,118 @@ fn nan_max(xs: impl Iterator<Item = f64>) -> f64 {
             a.max(b)
         }
     })
+}
+
+/// Friction work per cycle of one face of a lower ring over its steps,
+/// sum_k |F V_p|_k w_k [J] (as [`friction_work`]).
+pub fn land_friction_work(steps: &[super::pack_rings::LandStep], grid: &CrankGrid) -> f64 {
+    steps
+        .iter()
+        .zip(&grid.weight_s)
+        .map(|(r, w)| r.friction_power_w * w)
+        .sum()
+}
+
+/// Cycle figures of one ring below the top ring, its faces together (SI).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RingSummary {
+    /// The ring.
+    pub ring: crate::model::PackRingKind,
+    /// Friction work per cycle [J].
+    pub friction_work_j: f64,
+    /// Friction work over one cylinder's swept volume [Pa].
+    pub fmep_pa: f64,
+    /// Mean friction power [W].
+    pub friction_power_w: f64,
+    /// Smallest minimum film of its faces over the cycle [m], and where [deg].
+    pub min_film_m: f64,
+    /// See `min_film_m`.
+    pub min_film_crank_deg: f64,
+    /// Largest |friction| of its faces together [N], and where [deg].
+    pub peak_friction_n: f64,
+    /// See `peak_friction_n`.
+    pub peak_friction_crank_deg: f64,
+    /// Boundary share of its friction work [-].
+    pub boundary_friction_share: f64,
+    /// Steps at which a face's film did not converge.
+    pub failed_steps: usize,
+    /// Steps at which a face needed the bracketed fallback.
+    pub fallback_steps: usize,
+    /// Largest film mass balance residual of its faces (relative).
+    pub max_mass_balance_residual: f64,
+}
+
+/// The figures of each ring below the top ring (in the order of their first
+/// face in `lands`) from its faces' records `steps` (face by face).
+pub fn pack_summary(
+    lands: &[crate::model::PackLand],
+    steps: &[Vec<super::pack_rings::LandStep>],
+    grid: &CrankGrid,
+    case: &Case,
+) -> Vec<RingSummary> {
+    let mut rings: Vec<crate::model::PackRingKind> = Vec::new();
+    for l in lands {
+        if !rings.contains(&l.ring) {
+            rings.push(l.ring);
+        }
+    }
+    let period = grid.period_s();
+    rings
+        .into_iter()
+        .map(|ring| {
+            let faces: Vec<&Vec<super::pack_rings::LandStep>> = lands
+                .iter()
+                .zip(steps)
+                .filter(|(l, _)| l.ring == ring)
+                .map(|(_, s)| s)
+                .collect();
+            let work: f64 = faces.iter().map(|f| land_friction_work(f, grid)).sum();
+            let mut s = RingSummary {
+                ring,
+                friction_work_j: work,
+                fmep_pa: work / case.geometry.swept_volume_m3(),
+                friction_power_w: work / period,
+                min_film_m: f64::INFINITY,
+                min_film_crank_deg: 0.0,
+                peak_friction_n: 0.0,
+                peak_friction_crank_deg: 0.0,
+                boundary_friction_share: 0.0,
+                failed_steps: 0,
+                fallback_steps: 0,
+                max_mass_balance_residual: nan_max(
+                    faces
+                        .iter()
+                        .flat_map(|f| f.iter().map(|r| r.mass_balance_residual)),
+                ),
+            };
+            let (mut wb, mut wv) = (0.0, 0.0);
+            for (k, w) in grid.weight_s.iter().enumerate() {
+                let crank = grid.crank_deg[k];
+                let mut force = 0.0;
+                let (mut failed, mut fallback) = (false, false);
+                for f in &faces {
+                    let r = &f[k];
+                    if r.min_film_m < s.min_film_m {
+                        s.min_film_m = r.min_film_m;
+                        s.min_film_crank_deg = crank;
+                    }
+                    force += r.friction_n;
+                    failed |= !r.converged;
+                    fallback |= r.used_fallback;
+                    wb += (r.boundary_friction_n * r.piston_velocity).abs() * w;
+                    wv += (r.viscous_friction_n * r.piston_velocity).abs() * w;
+                }
+                if force.abs() > s.peak_friction_n {
+                    s.peak_friction_n = force.abs();
+                    s.peak_friction_crank_deg = crank;
+                }
+                s.failed_steps += usize::from(failed);
+                s.fallback_steps += usize::from(fallback);
+            }
+            s.boundary_friction_share = if wb + wv > 0.0 { wb / (wb + wv) } else { 0.0 };
+            s
+        })
+        .collect()
 }
 
 /// Diagnostics of the periodic cycle.
@@ -317,6 +434,8 @@ pub fn diagnose(
         failed_work_share: share(failed_work),
         valid: failed == 0 && aiding == 0 && work.is_finite(),
         liner_oil: None,
+        pack_failed_steps: 0,
+        pack_max_mass_balance_residual: 0.0,
         cycles,
         periodicity_residual,
         crank_step_deg: grid.dead_centre_step_deg,

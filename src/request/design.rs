@@ -22,6 +22,18 @@ pub(super) struct Design {
     pub ring: RingElastic,
 }
 
+/// A gap that is at most [`END_GAP_PER_CIRCUMFERENCE`] of the bore's
+/// circumference and within `r`.
+fn gap_in(r: &range::Range, v: f64, bore_mm: f64) -> Result<f64, InputError> {
+    check(
+        r.field,
+        v,
+        r.min,
+        (END_GAP_PER_CIRCUMFERENCE * std::f64::consts::PI * bore_mm).min(r.max),
+        r.unit,
+    )
+}
+
 /// The design of `d` over `preset`'s, every field checked.
 pub(super) fn resolve_design(d: &DesignInput, preset: &Preset) -> Result<Design, InputError> {
     let p = &preset.design;
@@ -35,15 +47,30 @@ pub(super) fn resolve_design(d: &DesignInput, preset: &Preset) -> Result<Design,
         "um (the apex must stay within 90 % of the face)",
     )?;
     let tension = range::TENSION_N.check(d.tension_n.unwrap_or(p.tension_n))?;
-    let gap_mm = check(
-        "design.end_gap_mm",
+    let gap_mm = gap_in(
+        &range::END_GAP_MM,
         d.end_gap_mm.unwrap_or(p.end_gap_mm),
-        range::END_GAP_MM.min,
-        (END_GAP_PER_CIRCUMFERENCE * std::f64::consts::PI * preset.bore_mm)
-            .min(range::END_GAP_MM.max),
-        range::END_GAP_MM.unit,
+        preset.bore_mm,
     )?;
     let crown_um = range::CROWN_HEIGHT_UM.check(d.crown_height_um.unwrap_or(p.crown_height_um))?;
+    let pk = &preset.pack;
+    let second_tension = range::SECOND_RING_TENSION_N
+        .check(d.second_ring_tension_n.unwrap_or(pk.second_ring_tension_n))?;
+    let second_gap = gap_in(
+        &range::SECOND_RING_HOT_GAP_MM,
+        d.second_ring_hot_gap_mm
+            .unwrap_or(pk.second_ring_hot_gap_mm),
+        preset.bore_mm,
+    )?;
+    let oil_tension = range::OIL_RING_TENSION_N.check(
+        d.oil_ring_tension_n
+            .unwrap_or(preset.lower_ring_tension_n()),
+    )?;
+    let oil_gap = gap_in(
+        &range::OIL_RING_HOT_GAP_MM,
+        d.oil_ring_hot_gap_mm.unwrap_or(pk.oil_ring_hot_gap_mm),
+        preset.bore_mm,
+    )?;
     Ok(Design {
         resolved: ResolvedDesign {
             barrel_offset_um: e_um,
@@ -51,6 +78,10 @@ pub(super) fn resolve_design(d: &DesignInput, preset: &Preset) -> Result<Design,
             tension_n: tension,
             end_gap_mm: gap_mm,
             crown_height_um: crown_um,
+            second_ring_tension_n: second_tension,
+            second_ring_hot_gap_mm: second_gap,
+            oil_ring_tension_n: oil_tension,
+            oil_ring_hot_gap_mm: oil_gap,
         },
         profile: BarrelProfile {
             axial_height_m: b_mm * 1e-3,

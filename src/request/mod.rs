@@ -121,6 +121,16 @@ design! {
     end_gap_mm => EndGapMm,
     /// Crown height [um].
     crown_height_um => CrownHeightUm,
+    /// Second ring: tangential tension [N].
+    second_ring_tension_n => SecondRingTensionN,
+    /// Second ring: end gap in the running engine [mm].
+    second_ring_hot_gap_mm => SecondRingHotGapMm,
+    /// Oil ring: tangential tension of ring and expander [N] (the marine
+    /// engine: of rings 3 and 4, each).
+    oil_ring_tension_n => OilRingTensionN,
+    /// Oil ring: end gap in the running engine [mm] (the marine engine: the gas
+    /// model's one orifice for rings 3 and 4).
+    oil_ring_hot_gap_mm => OilRingHotGapMm,
 }
 
 /// A pressure trace in boundary units.
@@ -510,8 +520,11 @@ fn resolve_with(req: &EvalRequest, build_table: bool) -> Result<Resolved, InputE
         operating::cylinder_pressure(&op, &cylinder, cycle_deg)?;
     let (oil_supply_m, liner_oil_tracked) = operating::liner_oil(&op)?;
     let below = operating::below_ring(&op, &preset, cycle_deg)?;
-    let pack::Pack { ring, pack } =
-        pack::resolve_pack(&op, &preset, &design, &liner_temperature, &geometry)?;
+    let pack::Pack {
+        ring,
+        pack,
+        lands: pack_lands,
+    } = pack::resolve_pack(&op, &preset, &design, &liner_temperature, &geometry)?;
     let deactivated = cylinder.mode == CylinderModeInput::CdaDeactivated;
     let mut trapped_charge = None;
     if deactivated && op.pressure_trace.is_none() {
@@ -572,6 +585,7 @@ fn resolve_with(req: &EvalRequest, build_table: bool) -> Result<Resolved, InputE
         lubricant,
         profile: design.profile,
         ring,
+        pack_lands,
         surfaces: surfaces_of(&preset),
         gas,
         oil_supply_m,

@@ -8,12 +8,15 @@ use super::engine::EngineConfig;
 use super::error::{fmt_num, InputError};
 use super::{range, OperatingInput, GAS_CONSTANT, GAS_GAMMA};
 use crate::engine::{Geometry, LinerTemperature, PressureTrace};
+use crate::gas::pack::Node;
 use crate::gas::pack::{groove_volume_m3, land_volume_m3};
 use crate::gas::{Gas, RingPack, TopRingGroove};
 use crate::lubricant::Lubricant;
 use crate::model::TrappedCharge;
-use crate::presets::Preset;
-use crate::ring::RingElastic;
+use crate::model::{PackLand, PackRingKind};
+use crate::presets::{FacePreset, LowerRingsPreset, Preset};
+use crate::ring::{BarrelProfile, RingElastic};
+use std::f64::consts::PI;
 
 /// The temperature at which the ring's end gap is measured [C].
 const ASSEMBLY_TEMPERATURE_C: f64 = 20.0;
@@ -23,6 +26,8 @@ pub(super) struct Pack {
     /// The ring with its hot end gap.
     pub ring: RingElastic,
     pub pack: RingPack,
+    /// The faces of the rings below it.
+    pub lands: Vec<PackLand>,
 }
 
 /// The hot ring and the pack of the request; an error if the ring butts.
@@ -69,14 +74,111 @@ pub(super) fn resolve_pack(
     }
     let mut ring = design.ring;
     ring.end_gap_m = hot_gap_m;
-    let pack = ring_pack(preset, &ring, geometry.bore_m, piston_t_c);
+    let pack = ring_pack(preset, design, &ring, geometry.bore_m, piston_t_c);
     pack.validate()
         .map_err(|m| InputError::other("preset", Some(preset.name.to_string()), "", m))?;
-    Ok(Pack { ring, pack })
+    let lands = pack_lands(preset, design, geometry.bore_m);
+    Ok(Pack { ring, pack, lands })
+}
+
+/// The faces of the rings below the top ring (docs/model.md §15): the second
+/// ring's below the second land, then the oil ring's two lands below the third
+/// land, or (the marine engine) compression rings like the second, each a third
+/// land's height below the one before. Depths from the top ring's face centre.
+fn pack_lands(preset: &Preset, design: &Design, bore: f64) -> Vec<PackLand> {
+    let pk = &preset.pack;
+    let d = &design.resolved;
+    let h = pk.land_height_mm.map(|v| v * 1e-3);
+    let b1 = design.ring.axial_height_m;
+    let b2 = pk.second_ring_axial_height_mm * 1e-3;
+    let face = |b: f64, f: FacePreset| BarrelProfile {
+        axial_height_m: b,
+        crown_height_m: f.crown_height_um * 1e-6,
+        barrel_offset_m: f.barrel_offset_um * 1e-6,
+    };
+    let second_length = PI * bore - d.second_ring_hot_gap_mm * 1e-3;
+    let lower_length = PI * bore - d.oil_ring_hot_gap_mm * 1e-3;
+    let compression = |ring, depth: f64, tension: f64, length: f64, above, back, below| PackLand {
+        ring,
+        profile: face(b2, pk.second_ring_face),
+        elastic_pressure_pa: 2.0 * tension / (bore * b2),
+        depth_below_top_m: depth,
+        face_length_m: length,
+        above,
+        back,
+        below,
+    };
+    let second_depth = 0.5 * b1 + h[1] + 0.5 * b2;
+    let mut lands = vec![compression(
+        PackRingKind::Second,
+        second_depth,
+        d.second_ring_tension_n,
+        second_length,
+        Node::Volume(2),
+        Node::Volume(3),
+        Node::Volume(4),
+    )];
+    // The top of the ring below the third land.
+    let below_third = 0.5 * b1 + h[1] + b2 + h[2];
+    match pk.lower_rings {
+        LowerRingsPreset::OilRing(o) => {
+            let (w, spacing) = (o.land_width_mm * 1e-3, o.land_spacing_mm * 1e-3);
+            let centre = below_third + 0.5 * o.axial_height_mm * 1e-3;
+            let p_e = 2.0 * d.oil_ring_tension_n / (bore * 2.0 * w);
+            // The groove behind the oil ring and the space between its lands
+            // drain to the crankcase (the drain holes of the groove).
+            for (k, side) in [-0.5, 0.5].into_iter().enumerate() {
+                lands.push(PackLand {
+                    ring: PackRingKind::Oil,
+                    profile: face(w, o.land_face),
+                    elastic_pressure_pa: p_e,
+                    depth_below_top_m: centre + side * spacing,
+                    face_length_m: lower_length,
+                    above: if k == 0 {
+                        Node::Volume(4)
+                    } else {
+                        Node::Crankcase
+                    },
+                    back: Node::Crankcase,
+                    below: Node::Crankcase,
+                });
+            }
+        }
+        LowerRingsPreset::CompressionRings { count } => {
+            let kinds = [PackRingKind::Third, PackRingKind::Fourth];
+            for (k, kind) in kinds.into_iter().take(count as usize).enumerate() {
+                let depth = below_third + 0.5 * b2 + k as f64 * (b2 + h[2]);
+                // The gas model lumps these rings into one orifice: the first
+                // takes the third land's pressure above it, the rest the space
+                // below the piston's.
+                let above = if k == 0 {
+                    Node::Volume(4)
+                } else {
+                    Node::Crankcase
+                };
+                lands.push(compression(
+                    kind,
+                    depth,
+                    d.oil_ring_tension_n,
+                    lower_length,
+                    above,
+                    above,
+                    Node::Crankcase,
+                ));
+            }
+        }
+    }
+    lands
 }
 
 /// The preset's ring pack in SI around the top ring `ring` (its hot gap set).
-fn ring_pack(preset: &Preset, ring: &RingElastic, bore: f64, piston_t_c: f64) -> RingPack {
+fn ring_pack(
+    preset: &Preset,
+    design: &Design,
+    ring: &RingElastic,
+    bore: f64,
+    piston_t_c: f64,
+) -> RingPack {
     let pk = preset.pack;
     let a1 = preset.ring_radial_thickness_mm * 1e-3;
     let b1 = ring.axial_height_m;
@@ -107,10 +209,10 @@ fn ring_pack(preset: &Preset, ring: &RingElastic, bore: f64, piston_t_c: f64) ->
             back_depth_m: d[0],
             face_leak_area_m2: 0.0,
         },
-        second_gap_m: pk.second_ring_hot_gap_mm * 1e-3,
+        second_gap_m: design.resolved.second_ring_hot_gap_mm * 1e-3,
         second_side_clearance_m: s2,
         second_radial_width_m: a2,
-        oil_gap_m: pk.oil_ring_hot_gap_mm * 1e-3,
+        oil_gap_m: design.resolved.oil_ring_hot_gap_mm * 1e-3,
         discharge: pk.discharge_coefficient,
         seated_gap_m: pk.seated_flank_gap_um * 1e-6,
         flank_contact_gap_m: pk.flank_contact_gap_um * 1e-6,

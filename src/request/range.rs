@@ -56,6 +56,12 @@ ranges! {
     /// The upper end is 5 % of the bore's circumference, at most 50 mm.
     END_GAP_MM = ("design.end_gap_mm", 0.01, 50.0, "mm");
     CROWN_HEIGHT_UM = ("design.crown_height_um", 0.5, 200.0, "um");
+    SECOND_RING_TENSION_N = ("design.second_ring_tension_n", 0.5, 5000.0, "N");
+    /// The upper end is 5 % of the bore's circumference, at most 50 mm.
+    SECOND_RING_HOT_GAP_MM = ("design.second_ring_hot_gap_mm", 0.01, 50.0, "mm");
+    OIL_RING_TENSION_N = ("design.oil_ring_tension_n", 0.5, 5000.0, "N");
+    /// The upper end is 5 % of the bore's circumference, at most 50 mm.
+    OIL_RING_HOT_GAP_MM = ("design.oil_ring_hot_gap_mm", 0.01, 50.0, "mm");
     SPEED_RPM = ("operating.speed_rpm", 10.0, 12000.0, "rpm");
     /// Every liner temperature (uniform, linear ends, table entries).
     LINER_TEMPERATURE_C = ("operating.liner_temperature_c", -40.0, 400.0, "C");

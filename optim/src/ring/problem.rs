@@ -34,7 +34,10 @@ const WIDE_END_GAP_MM: f64 = 5.0;
 
 /// Default bounds from practice of each design field (issue 5): axial height
 /// 0.7-2.0 mm, tension 4-25 N, cold end gap 0.15-0.6 mm, barrel offset within
-/// +-40 % of the face of axial height `axial_height_mm`, crown height 2-20 um.
+/// +-40 % of the face of axial height `axial_height_mm`, crown height 2-20 um;
+/// (issue 16) second ring tension 4-25 N and running gap 0.2-1.0 mm, oil ring
+/// tension 10-60 N and running gap 0.2-1.2 mm (passenger-car rings of 75-100
+/// mm bores).
 pub fn default_bounds(field: DesignField, axial_height_mm: f64) -> (f64, f64) {
     match field {
         DesignField::AxialHeightMm => (0.7, 2.0),
@@ -45,6 +48,10 @@ pub fn default_bounds(field: DesignField, axial_height_mm: f64) -> (f64, f64) {
             let half = 0.4 * axial_height_mm * 1e3 / 2.0;
             (-half, half)
         }
+        DesignField::SecondRingTensionN => (4.0, 25.0),
+        DesignField::SecondRingHotGapMm => (0.2, 1.0),
+        DesignField::OilRingTensionN => (10.0, 60.0),
+        DesignField::OilRingHotGapMm => (0.2, 1.2),
     }
 }
 

@@ -3,6 +3,8 @@
 //! Forces and powers are of the whole ring. `wall_ms` is filled in by the caller
 //! (the core does no timing, so its output stays bit-identical).
 
+pub mod pack;
+
 use crate::cycle::{Budget, CycleResult, Stop};
 use crate::request::{EvalRequest, InputError, Resolved, ResolvedDesign};
 use serde::Serialize;
@@ -146,6 +148,26 @@ summary! {
     /// Unburnt charge entering the top-ring crevice per cycle [mg] (seed 000 eq
     /// 18).
     crevice_unburnt_mg_per_cycle: Option<f64> => CreviceUnburntMgPerCycle,
+    /// Friction work per cycle of the whole pack (top ring and every ring below
+    /// it) over one cylinder's swept volume [kPa]; `fmep_kpa` is the top ring's.
+    pack_fmep_kpa: f64 => PackFmepKpa,
+    /// Cycle-mean friction power of the whole pack [W].
+    pack_friction_power_w: f64 => PackFrictionPowerW,
+    /// The second ring's friction work per cycle over the swept volume [kPa].
+    second_ring_fmep_kpa: Option<f64> => SecondRingFmepKpa,
+    /// The second ring's cycle-mean friction power [W].
+    second_ring_friction_power_w: Option<f64> => SecondRingFrictionPowerW,
+    /// The second ring's smallest minimum film [um].
+    second_ring_min_film_um: Option<f64> => SecondRingMinFilmUm,
+    /// The oil ring's friction work per cycle over the swept volume [kPa] (its
+    /// two lands; the marine engine: rings 3 and 4 together).
+    oil_ring_fmep_kpa: Option<f64> => OilRingFmepKpa,
+    /// The oil ring's cycle-mean friction power [W] (the marine engine: rings 3
+    /// and 4).
+    oil_ring_friction_power_w: Option<f64> => OilRingFrictionPowerW,
+    /// The oil ring's smallest minimum film, of either land [um] (the marine
+    /// engine: of rings 3 and 4).
+    oil_ring_min_film_um: Option<f64> => OilRingMinFilmUm,
 }
 
 /// Traces over the cycle at the crank step.
@@ -190,6 +212,10 @@ pub struct TracesOut {
     pub liner_temperature_c: Vec<f64>,
     /// Piston velocity, + toward the head [m/s].
     pub piston_velocity_m_per_s: Vec<f64>,
+    /// Each ring below the top ring: its friction, film and the pressures
+    /// around it.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub pack: Vec<pack::PackRingTraceOut>,
 }
 
 impl TracesOut {
@@ -289,6 +315,13 @@ pub struct DiagnosticsOut {
     /// (whole ring).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub liner_oil: Option<LinerOilOut>,
+    /// Steps of the last cycle at which a face of a ring below the top ring did
+    /// not converge (counted against `valid` and `converged`).
+    pub pack_failed_steps: usize,
+    /// Largest film mass-balance residual of the faces of the rings below the
+    /// top ring (last cycle; relative).
+    #[cfg_attr(feature = "openapi", schema(value_type = Option<f64>))]
+    pub pack_max_mass_balance_residual: f64,
 }
 
 impl DiagnosticsOut {
@@ -314,6 +347,10 @@ impl DiagnosticsOut {
                 Some(self.friction_aiding_work_share),
             ),
             ("failed_work_share", Some(self.failed_work_share)),
+            (
+                "pack_max_mass_balance_residual",
+                Some(self.pack_max_mass_balance_residual),
+            ),
         ]
         .into_iter()
         .map(|(n, v)| (n.to_string(), v))
@@ -381,6 +418,10 @@ pub struct EvalResponse {
     /// conformability.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub circumferential: Option<CircumferentialOut>,
+    /// Each ring below the top ring over the cycle (second, oil; the marine
+    /// engine: second, third, fourth).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub pack: Vec<pack::PackRingOut>,
 }
 
 /// What the `2d` fidelity adds (boundary units).
@@ -579,8 +620,14 @@ pub fn response(r: &Resolved, out: &CycleResult) -> EvalResponse {
             film_load_n: col(&|x| x.film_load_n),
             liner_temperature_c: col(&|x| x.liner_temperature_k - 273.15),
             piston_velocity_m_per_s: col(&|x| x.piston_velocity),
+            pack: pack::traces_out(&r.case.pack_lands, out),
         }
     });
+    let ps = &out.pack_summary;
+    let second = pack::ring(ps, crate::model::PackRingKind::Second);
+    let lower = pack::lower_rings(ps);
+    let pack_power = s.friction_power_w + ps.iter().map(|p| p.friction_power_w).sum::<f64>();
+    let pack_fmep = s.fmep_pa + ps.iter().map(|p| p.fmep_pa).sum::<f64>();
     let em = crate::emissions::ring::ring_emissions(
         &r.case,
         &out.steps,
@@ -624,6 +671,14 @@ pub fn response(r: &Resolved, out: &CycleResult) -> EvalResponse {
             crevice_unburnt_mg_per_cycle: em
                 .and_then(|e| e.crevice_unburnt_kg_per_cycle)
                 .map(|m| m * 1e6),
+            pack_fmep_kpa: pack_fmep * 1e-3,
+            pack_friction_power_w: pack_power,
+            second_ring_fmep_kpa: second.map(|p| p.fmep_pa * 1e-3),
+            second_ring_friction_power_w: second.map(|p| p.friction_power_w),
+            second_ring_min_film_um: second.map(|p| p.min_film_m * 1e6),
+            oil_ring_fmep_kpa: lower.map(|l| l.1 * 1e-3),
+            oil_ring_friction_power_w: lower.map(|l| l.0),
+            oil_ring_min_film_um: lower.map(|l| l.2 * 1e6),
         },
         traces,
         diagnostics: DiagnosticsOut {
@@ -650,6 +705,8 @@ pub fn response(r: &Resolved, out: &CycleResult) -> EvalResponse {
             failed_work_share: d.failed_work_share,
             valid: d.valid,
             non_finite: Vec::new(),
+            pack_failed_steps: d.pack_failed_steps,
+            pack_max_mass_balance_residual: d.pack_max_mass_balance_residual,
             liner_oil: d.liner_oil.map(|l| {
                 let mg = 1e6 * r.case.ring.face_length(r.case.geometry.bore_m);
                 LinerOilOut {
@@ -669,6 +726,7 @@ pub fn response(r: &Resolved, out: &CycleResult) -> EvalResponse {
             .circumferential
             .as_ref()
             .map(|c| circumferential_out(c, &out.steps, r.include_traces)),
+        pack: pack::rings_out(ps),
     }
 }
 
@@ -854,6 +912,19 @@ pub fn non_finite(resp: &EvalResponse) -> Vec<String> {
     if let Some(t) = &resp.traces {
         for (name, col) in t.columns() {
             note(format!("traces.{name}"), col.iter().all(|x| x.is_finite()));
+        }
+        for (k, ring) in t.pack.iter().enumerate() {
+            for (name, col) in ring.columns() {
+                note(
+                    format!("traces.pack[{k}].{name}"),
+                    col.iter().all(|x| x.is_finite()),
+                );
+            }
+        }
+    }
+    for (k, ring) in resp.pack.iter().enumerate() {
+        for (name, v) in ring.figures() {
+            note(format!("pack[{k}].{name}"), v.is_finite());
         }
     }
     if let Some(c) = &resp.circumferential {

@@ -1,0 +1,160 @@
+//! The rings below the top ring in the response (boundary units): each ring's
+//! cycle figures and, with traces, its friction, film and the pressures around
+//! it over the cycle ([`crate::cycle::pack_rings`]).
+
+use crate::cycle::pack_rings::LandStep;
+use crate::cycle::summary::RingSummary;
+use crate::cycle::CycleResult;
+use crate::model::{PackLand, PackRingKind};
+use serde::Serialize;
+
+/// One ring below the top ring over the cycle.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+pub struct PackRingOut {
+    /// `second`, `oil`, `third` or `fourth`.
+    pub ring: &'static str,
+    /// Friction work per cycle over one cylinder's swept volume [kPa].
+    pub fmep_kpa: f64,
+    /// Cycle-mean friction power [W].
+    pub friction_power_w: f64,
+    /// Smallest minimum film of its faces [um].
+    pub min_film_um: f64,
+    /// Where [deg].
+    pub min_film_crank_deg: f64,
+    /// Largest |friction| of the ring [N].
+    pub peak_friction_n: f64,
+    /// Where [deg].
+    pub peak_friction_crank_deg: f64,
+    /// Boundary share of its friction work [-].
+    pub boundary_friction_share: f64,
+    /// Steps at which a face's film did not converge (last cycle).
+    pub failed_steps: usize,
+    /// Steps that needed the bracketed fallback (last cycle).
+    pub fallback_steps: usize,
+}
+
+impl PackRingOut {
+    /// Its real-valued figures, by name (as on the wire).
+    pub fn figures(&self) -> [(&'static str, f64); 7] {
+        [
+            ("fmep_kpa", self.fmep_kpa),
+            ("friction_power_w", self.friction_power_w),
+            ("min_film_um", self.min_film_um),
+            ("min_film_crank_deg", self.min_film_crank_deg),
+            ("peak_friction_n", self.peak_friction_n),
+            ("peak_friction_crank_deg", self.peak_friction_crank_deg),
+            ("boundary_friction_share", self.boundary_friction_share),
+        ]
+    }
+}
+
+/// One ring below the top ring, per crank step (the steps of `traces`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+pub struct PackRingTraceOut {
+    /// `second`, `oil`, `third` or `fourth`.
+    pub ring: &'static str,
+    /// Friction on the ring (its faces together), + toward the head [N].
+    pub friction_n: Vec<f64>,
+    /// [W]
+    pub friction_power_w: Vec<f64>,
+    /// Smallest minimum film of its faces [um].
+    pub min_film_um: Vec<f64>,
+    /// Above the ring (the land above it) [bar].
+    pub above_pressure_bar: Vec<f64>,
+    /// Behind the ring (its groove) [bar].
+    pub back_pressure_bar: Vec<f64>,
+    /// Below the ring [bar].
+    pub below_pressure_bar: Vec<f64>,
+}
+
+impl PackRingTraceOut {
+    /// Every trace, by name (as on the wire).
+    pub fn columns(&self) -> [(&'static str, &[f64]); 6] {
+        [
+            ("friction_n", &self.friction_n),
+            ("friction_power_w", &self.friction_power_w),
+            ("min_film_um", &self.min_film_um),
+            ("above_pressure_bar", &self.above_pressure_bar),
+            ("back_pressure_bar", &self.back_pressure_bar),
+            ("below_pressure_bar", &self.below_pressure_bar),
+        ]
+    }
+}
+
+/// The figures of each ring.
+pub fn rings_out(summary: &[RingSummary]) -> Vec<PackRingOut> {
+    summary
+        .iter()
+        .map(|s| PackRingOut {
+            ring: s.ring.name(),
+            fmep_kpa: s.fmep_pa * 1e-3,
+            friction_power_w: s.friction_power_w,
+            min_film_um: s.min_film_m * 1e6,
+            min_film_crank_deg: s.min_film_crank_deg,
+            peak_friction_n: s.peak_friction_n,
+            peak_friction_crank_deg: s.peak_friction_crank_deg,
+            boundary_friction_share: s.boundary_friction_share,
+            failed_steps: s.failed_steps,
+            fallback_steps: s.fallback_steps,
+        })
+        .collect()
+}
+
+/// The traces of each ring (its faces in `lands`, records in `out.pack`).
+pub fn traces_out(lands: &[PackLand], out: &CycleResult) -> Vec<PackRingTraceOut> {
+    out.pack_summary
+        .iter()
+        .map(|s| {
+            let faces: Vec<&Vec<LandStep>> = lands
+                .iter()
+                .zip(&out.pack)
+                .filter(|(l, _)| l.ring == s.ring)
+                .map(|(_, f)| f)
+                .collect();
+            let n = out.steps.len();
+            let over = |f: &dyn Fn(&[&LandStep]) -> f64| -> Vec<f64> {
+                (0..n)
+                    .map(|k| f(&faces.iter().map(|x| &x[k]).collect::<Vec<_>>()))
+                    .collect()
+            };
+            PackRingTraceOut {
+                ring: s.ring.name(),
+                friction_n: over(&|r| r.iter().map(|x| x.friction_n).sum()),
+                friction_power_w: over(&|r| r.iter().map(|x| x.friction_power_w).sum()),
+                min_film_um: over(&|r| {
+                    r.iter().map(|x| x.min_film_m).fold(f64::INFINITY, f64::min) * 1e6
+                }),
+                above_pressure_bar: over(&|r| r[0].above_pa * 1e-5),
+                back_pressure_bar: over(&|r| r[0].back_pa * 1e-5),
+                below_pressure_bar: over(&|r| r[r.len() - 1].below_pa * 1e-5),
+            }
+        })
+        .collect()
+}
+
+/// The ring's summary among `summary`, if the pack has it.
+pub fn ring(summary: &[RingSummary], kind: PackRingKind) -> Option<&RingSummary> {
+    summary.iter().find(|s| s.ring == kind)
+}
+
+/// The rings below the second ring together (the oil ring; the marine
+/// engine's rings 3 and 4): friction power [W], FMEP [Pa] and the smallest
+/// film [m]; `None` where the pack has none.
+pub fn lower_rings(summary: &[RingSummary]) -> Option<(f64, f64, f64)> {
+    let lower: Vec<&RingSummary> = summary
+        .iter()
+        .filter(|s| s.ring != PackRingKind::Second)
+        .collect();
+    (!lower.is_empty()).then(|| {
+        (
+            lower.iter().map(|s| s.friction_power_w).sum(),
+            lower.iter().map(|s| s.fmep_pa).sum(),
+            lower
+                .iter()
+                .map(|s| s.min_film_m)
+                .fold(f64::INFINITY, f64::min),
+        )
+    })
+}
