@@ -1511,6 +1511,17 @@ components:
           description: Vogel C [deg C].
           maximum: 1000
           minimum: 41
+        volatile_boiling_point_c:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: |-
+            Normal boiling point of the oil's volatile pseudo-component [C]: its
+            vapour pressure, and so its evaporation from the liner
+            (`cycle::pack_oil`).
+          maximum: 700
+          minimum: 200
       additionalProperties: false
     OilRingPreset:
       type: object
@@ -2044,6 +2055,7 @@ components:
       - boundary_friction_share
       - failed_steps
       - fallback_steps
+      - oil_left_above_mg_per_cycle
       properties:
         boundary_friction_share:
           type: number
@@ -2073,6 +2085,12 @@ components:
           type: number
           format: double
           description: Smallest minimum film of its faces [um].
+        oil_left_above_mg_per_cycle:
+          type: number
+          format: double
+          description: |-
+            Oil its uppermost face left on the liner above the ring on the
+            downstrokes: the oil it lets up the liner [mg per cycle].
         peak_friction_crank_deg:
           type: number
           format: double
@@ -2575,6 +2593,10 @@ components:
       - oil_ring_fmep_kpa
       - oil_ring_friction_power_w
       - oil_ring_min_film_um
+      - oil_evaporation_g_per_h
+      - oil_past_top_ring_mg_per_cycle
+      - oil_past_second_ring_mg_per_cycle
+      - oil_past_oil_ring_mg_per_cycle
     SummaryOut:
       type: object
       description: Headline figures of the periodic cycle.
@@ -2705,6 +2727,39 @@ components:
           type: number
           format: double
           description: Smallest h_m / sigma [-].
+        oil_evaporation_g_per_h:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: |-
+            Oil evaporating from the liner into the chamber [g/h]: the part of the
+            lube oil consumption that the oil the top ring leaves on the liner
+            gives (seed 001 eq 26; `1d`, null in `2d`).
+        oil_past_oil_ring_mg_per_cycle:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: |-
+            Oil the oil ring (its upper land; the marine engine: ring 3) lets up
+            the liner on its downstrokes: the oil it lets into the pack [mg per
+            cycle].
+        oil_past_second_ring_mg_per_cycle:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: Oil the second ring lets up the liner on its downstrokes [mg per cycle].
+        oil_past_top_ring_mg_per_cycle:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: |-
+            Oil the top ring leaves on the liner above itself on its downstrokes,
+            carried up past it by the liner film [mg per cycle] (`1d`): the oil it
+            meets again on its upstrokes, less what evaporates.
         oil_ring_fmep_kpa:
           type:
           - number
@@ -2998,6 +3053,14 @@ components:
             type: number
             format: double
           description: '[um]'
+        oil_evaporation_mg_per_s:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+          description: Oil evaporating from the liner [mg/s] (`1d`).
         pack:
           type: array
           items:

@@ -297,6 +297,9 @@ pub struct Case {
     pub liner_oil_tracked: bool,
     /// Numerical settings.
     pub solver: SolverSettings,
+    /// Oil evaporating from the liner into the chamber (`1d`; `None`: not
+    /// computed).
+    pub evaporation: Option<crate::cycle::evaporation::Evaporation>,
     /// Emissions (spark ignition only).
     pub emissions: Option<EmissionsCase>,
     /// A deactivated cylinder whose charge is what the ring pack leaves it

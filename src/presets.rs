@@ -81,6 +81,11 @@ pub struct OilProperties {
     /// Eyring stress tau0 [MPa].
     #[serde(skip_serializing_if = "Option::is_none")]
     pub eyring_stress_mpa: Option<f64>,
+    /// Normal boiling point of the oil's volatile pseudo-component [C]: its
+    /// vapour pressure, and so its evaporation from the liner
+    /// (`cycle::pack_oil`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub volatile_boiling_point_c: Option<f64>,
 }
 
 /// The default design of a preset.
@@ -339,6 +344,8 @@ pub const TURNBULL_OIL: OilProperties = OilProperties {
     pressure_viscosity_per_gpa: Some(20.0),
     thermal_expansion_per_k: Some(6.5e-4),
     eyring_stress_mpa: Some(2.0),
+    // A 10W40: the volatile fraction as n-docosane (C22, boiling at 369 C).
+    volatile_boiling_point_c: Some(369.0),
 };
 
 /// A marine cylinder oil (SAE 50 class): Vogel constants chosen so that the
@@ -355,6 +362,8 @@ pub const MARINE_SAE50_OIL: OilProperties = OilProperties {
     pressure_viscosity_per_gpa: Some(20.0),
     thermal_expansion_per_k: Some(6.5e-4),
     eyring_stress_mpa: Some(2.0),
+    // An SAE 50 cylinder oil, heavier: n-hexacosane (C26, boiling at 412 C).
+    volatile_boiling_point_c: Some(412.0),
 };
 
 /// Seed 001 Table 4's Vogel constants of SAE 10W40 (A in mPa s, B and C in deg
@@ -375,9 +384,13 @@ pub const SAE10W40_TABLE3_VOGEL: (f64, f64, f64) = (0.114_051, 1033.198, 120.789
 /// Vogel constants of the named oils, A in mPa s: SAE 20W40 from seed 001 Table
 /// 4, SAE 10W40 fitted to seed 001 Table 3 ([`SAE10W40_TABLE3_VOGEL`]).
 pub fn named_oil(name: &str) -> Option<OilProperties> {
-    let (a, b, c) = match name {
-        "sae10w40" => SAE10W40_TABLE3_VOGEL,
-        "sae20w40" => (0.093, 1146.250, 124.700),
+    // The volatile pseudo-components: seed 001 gives no volatility data but
+    // says the 20W40 is the less volatile (its Fig. 23): the 10W40's volatile
+    // fraction as n-docosane (C22, 369 C), the 20W40's as n-tetracosane (C24,
+    // 391 C).
+    let ((a, b, c), boiling_c) = match name {
+        "sae10w40" => (SAE10W40_TABLE3_VOGEL, 369.0),
+        "sae20w40" => ((0.093, 1146.250, 124.700), 391.0),
         _ => return None,
     };
     Some(OilProperties {
@@ -393,6 +406,7 @@ pub fn named_oil(name: &str) -> Option<OilProperties> {
         pressure_viscosity_per_gpa: Some(20.0),
         thermal_expansion_per_k: Some(6.5e-4),
         eyring_stress_mpa: Some(2.0),
+        volatile_boiling_point_c: Some(boiling_c),
     })
 }
 

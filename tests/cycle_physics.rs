@@ -228,11 +228,13 @@ fn the_work_estimate_scales_with_cycles_steps_and_nodes() {
         ringpack::report::work_estimate(&q, &r)
     };
     let base = w("{}");
-    // The default case: about 5.5e5 units (docs/performance.md): 12 cycles of
-    // 296 steps x 61 nodes x (1 + 61/250) film and 2 x 720/0.0625 gas units.
-    let expected = 12.0 * (296.0 * 61.0 * (1.0 + 61.0 / 250.0) + 2.0 * 720.0 / 0.0625);
+    // The default case: about 1.35e6 units (docs/performance.md): 12 cycles of
+    // 296 steps x 61 nodes x (1 + 61/250) film for the top ring and each of the
+    // three faces below it (the second ring, the oil ring's two lands), and
+    // 2 x 720/0.0625 gas units.
+    let expected = 12.0 * (4.0 * 296.0 * 61.0 * (1.0 + 61.0 / 250.0) + 2.0 * 720.0 / 0.0625);
     assert!((base / expected - 1.0).abs() < 1e-12, "{base}");
-    assert!((4.5e5..6.5e5).contains(&base), "{base}");
+    assert!((1.2e6..1.5e6).contains(&base), "{base}");
     // Twice the cycles, twice the work; the engine runs up to three modes.
     let one = w(r#"{"solver":{"max_cycles":4}}"#);
     let two = w(r#"{"solver":{"max_cycles":8}}"#);

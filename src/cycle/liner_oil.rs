@@ -63,6 +63,8 @@ pub struct OilLedger {
     pub to_top_land: f64,
     /// Released from the bank at BDC, and left on upstrokes: to the rings below.
     pub to_rings_below: f64,
+    /// Evaporated from the cells into the chamber ([`super::evaporation`]).
+    pub evaporated: f64,
 }
 
 impl LinerOil {
@@ -186,6 +188,23 @@ impl LinerOil {
         }
     }
 
+    /// Evaporate over `dt` [s] from the cells above `crown_s` [m from the
+    /// ring's TDC position] (the liner the chamber's gas reaches) at the mass
+    /// flux `flux_at(s)` [kg/(m^2 s)] of the cell centred at `s`, each cell
+    /// giving at most what it holds; the oil evaporated [kg/m].
+    pub fn evaporate(&mut self, crown_s: f64, dt: f64, flux_at: impl Fn(f64) -> f64) -> f64 {
+        let exposed = ((crown_s / self.dx).floor().max(0.0) as usize).min(CELLS);
+        let mut total = 0.0;
+        for (i, c) in self.cells[..exposed].iter_mut().enumerate() {
+            let s = (i as f64 + 0.5) * self.dx;
+            let e = (flux_at(s) * self.dx * dt).clamp(0.0, *c);
+            *c -= e;
+            total += e;
+        }
+        self.cycle.evaporated += total;
+        total
+    }
+
     /// Start a new cycle's bookkeeping.
     pub fn new_cycle(&mut self) {
         self.cycle = OilLedger::default();
@@ -233,5 +252,22 @@ mod tests {
             "{before} {laid} {met}"
         );
         assert!(l.on_cells().abs() <= 1e-12 * met);
+    }
+
+    #[test]
+    fn evaporation_takes_only_the_exposed_cells_and_at_most_their_oil() {
+        let rho = 850.0;
+        let mut l = LinerOil::new(0.08, 1e-6, rho);
+        let before = l.on_cells();
+        let dx = 0.08 / CELLS as f64;
+        // A flux that would take 10x a cell's oil in the step: the exposed
+        // cells (the first 100) are emptied, the others untouched.
+        let cell = rho * 1e-6 * dx;
+        let e = l.evaporate(100.5 * dx, 1.0, |_| 10.0 * cell / dx);
+        assert!((e - 100.0 * cell).abs() <= 1e-12 * e, "{e}");
+        assert!((before - l.on_cells() - e).abs() <= 1e-15 * before);
+        assert_eq!(l.cycle.evaporated, e);
+        // A crown above the liner exposes nothing.
+        assert_eq!(l.evaporate(-1e-3, 1.0, |_| 1.0), 0.0);
     }
 }

@@ -37,6 +37,7 @@
 pub mod budget;
 pub mod circumferential;
 pub mod crank_grid;
+pub mod evaporation;
 pub mod face;
 pub mod gas_rule;
 pub mod liner_oil;
@@ -144,6 +145,14 @@ pub struct CycleResult {
     pub pack: Vec<Vec<pack_rings::LandStep>>,
     /// The cycle figures of each ring below the top ring.
     pub pack_summary: Vec<summary::RingSummary>,
+    /// With evaporation: the oil evaporated from the liner at each step [kg
+    /// per m of circumference].
+    pub evaporated: Option<Vec<f64>>,
+    /// With evaporation: its rate at each step [kg/(m s)].
+    pub evaporation_rate: Option<Vec<f64>>,
+    /// With evaporation: the oil the top ring left on the liner above itself
+    /// at each step (its downstrokes) [kg/m].
+    pub past_top: Option<Vec<f64>>,
     /// Cycle integrals.
     pub summary: CycleSummary,
     /// Convergence and accuracy figures.

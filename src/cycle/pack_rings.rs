@@ -65,6 +65,9 @@ pub struct LandStep {
     pub load_residual: f64,
     /// Film mass balance residual (relative).
     pub mass_balance_residual: f64,
+    /// Oil the face left on the liner above itself over the step: its
+    /// trailing outflow on a downstroke, 0 on an upstroke [kg/m].
+    pub oil_left_above_kg_per_m: f64,
 }
 
 /// The lower rings' films and their histories: part of the march's state.
@@ -242,7 +245,7 @@ impl<'a> PackRings<'a> {
                 &t.pc_node,
             );
             let sweep = (at.s_before + depth, at.s + depth);
-            let residual = t.advance(sv, &common, theta_inlet, at.dt, sweep);
+            let adv = t.advance(sv, &common, theta_inlet, at.dt, sweep);
             if let Some(b) = budget {
                 let nodes = sv.grid().len() as f64;
                 b.charge(
@@ -268,7 +271,12 @@ impl<'a> PackRings<'a> {
                 used_fallback: solved.used_fallback,
                 newton_iterations: solved.iterations,
                 load_residual: solved.load_residual,
-                mass_balance_residual: residual,
+                mass_balance_residual: adv.residual,
+                oil_left_above_kg_per_m: if sweep.1 > sweep.0 {
+                    adv.left_kg_per_m
+                } else {
+                    0.0
+                },
             };
         }
         films.two_levels = true;

@@ -46,7 +46,7 @@ use super::liner_oil::LinerOil;
 use super::load_balance::StepOutcome;
 use super::pack_rings::{LandStep, NodePressures, PackFilms, PackMotion, PackRings};
 use super::ring_film::{Axisymmetric, FilmStep, Films, Recorded, RingFilm, Stations};
-use super::track::{Common, Track};
+use super::track::{Advanced, Common, Track};
 use super::{
     circumferential, contact_law, film_solver, summary, time_grid, CircumferentialTrace, CrankGrid,
     CycleResult, GtLaw, StepRecord,
@@ -162,6 +162,13 @@ struct Records {
     steps: Vec<StepRecord>,
     /// The lower rings' faces at this cycle's steps, face by face.
     pack: Vec<Vec<LandStep>>,
+    /// Oil evaporated from the liner at this cycle's steps [kg/m], and its
+    /// rate [kg/(m s)].
+    evaporated: Vec<f64>,
+    evaporation_rate: Vec<f64>,
+    /// Oil the top ring left on the liner above itself at this cycle's
+    /// downstroke steps [kg/m].
+    past_top: Vec<f64>,
     /// `2d`: the circumferential film and conformity of this cycle.
     trace: Option<CircumferentialTrace>,
     /// Gas the pack held at the start of this cycle [kg].
@@ -187,6 +194,9 @@ impl Records {
         Self {
             steps: vec![StepRecord::default(); n_steps],
             pack: vec![vec![LandStep::default(); n_steps]; lands],
+            evaporated: vec![0.0; n_steps],
+            evaporation_rate: vec![0.0; n_steps],
+            past_top: vec![0.0; n_steps],
             trace,
             gas_mass_at_start: 0.0,
             liner_at_start: 0.0,
@@ -218,6 +228,11 @@ struct March {
     face_load: FaceLoad,
     /// The films of the rings below the top ring.
     pack: PackFilms,
+    /// With evaporation and a liner that is not tracked: the oil the top ring
+    /// leaves on the liner, laid on its downstrokes and met on its upstrokes
+    /// (its film stays as the case says, flooded or given the supply): what
+    /// evaporates.
+    deposit: Option<LinerOil>,
 }
 
 /// Everything the march carries from step to step and cycle to cycle (see the
@@ -394,6 +409,8 @@ pub struct Cycle<'a> {
     /// The rings below the top ring, and a step's records of their faces.
     pack: PackRings<'a>,
     pack_out: Vec<LandStep>,
+    /// The top ring's film over the step just finished (`None` while collapsed).
+    top_advanced: Option<Advanced>,
 }
 
 impl<'a> Cycle<'a> {
@@ -434,6 +451,7 @@ impl<'a> Cycle<'a> {
             budget: None,
             pack: PackRings::new(case),
             pack_out: vec![LandStep::default(); case.pack_lands.len()],
+            top_advanced: None,
         }
     }
 
@@ -515,7 +533,12 @@ impl<'a> Cycle<'a> {
             leak_back_pa: 0.0,
             face_load: FaceLoad::LINEAR,
             pack: self.pack.cold(p0, self.grid.dt[0]),
+            deposit: None,
         };
+        let mut march = march;
+        if self.wants_deposit() {
+            march.deposit = Some(LinerOil::new(stroke, 0.0, oil.density_atm()));
+        }
         CycleState {
             node: 0,
             march,
@@ -605,6 +628,10 @@ impl<'a> Cycle<'a> {
             ),
             (liner_ok, StartMismatch::LinerOil),
             (self.pack.fits(&from.march.pack), StartMismatch::PackRings),
+            (
+                from.march.deposit.is_some() == self.wants_deposit(),
+                StartMismatch::LinerOil,
+            ),
         ];
         match checks.iter().find(|(ok, _)| !ok) {
             Some((_, why)) => Err(*why),
@@ -668,6 +695,7 @@ impl<'a> Cycle<'a> {
         let record = self.finish_step(state, &at, dt_eff, &pass);
         state.records.steps[at.k] = record;
         self.pack_step(state, &at, &pass);
+        self.evaporate(state, &at);
         state.node += 1;
         if state.node == self.grid.len() {
             state.node = 0;
@@ -1039,6 +1067,7 @@ impl<'a> Cycle<'a> {
         let face_gap = pass.gas_end.map_or(0.0, |g| g.face_gap_m);
         let common = at.common(&pass.pr, dt_eff, self.case.solver.cavitation_pressure_pa);
         let films = &mut state.march.films;
+        self.top_advanced = None;
         let mass_balance_residual = if face_gap > 0.0 {
             // Collapsed: the film was not solved. The next attached step starts
             // from the last film, backward Euler from its stored mass, and the
@@ -1064,7 +1093,12 @@ impl<'a> Cycle<'a> {
                     dst[0].copy_from(&src[r]);
                 }
             }
-            balances.into_iter().flatten().fold(0.0, f64::max)
+            self.top_advanced = balances[0];
+            balances
+                .into_iter()
+                .flatten()
+                .map(|a| a.residual)
+                .fold(0.0, f64::max)
         };
         let h_min = films
             .tracks
@@ -1088,6 +1122,57 @@ impl<'a> Cycle<'a> {
             mass_balance_residual,
             face_length,
         )
+    }
+
+    /// The case evaporates oil from a liner that the top ring's track does not
+    /// hold (flooded, or a uniform supply): the march keeps the deposit.
+    fn wants_deposit(&self) -> bool {
+        self.case.evaporation.is_some()
+            && !(self.case.liner_oil_tracked && self.case.oil_supply_m.is_some())
+    }
+
+    /// The oil the top ring left on the liner over the step (on the deposit
+    /// where the liner is not tracked), and what evaporates from the liner
+    /// above the crown (see [`super::evaporation`]).
+    fn evaporate(&self, state: &mut CycleState, at: &Node) {
+        let case = self.case;
+        let Some(ev) = &case.evaporation else {
+            return;
+        };
+        let (taken, left) = self
+            .top_advanced
+            .map_or((0.0, 0.0), |a| (a.taken_kg_per_m, a.left_kg_per_m));
+        state.records.past_top[at.k] = if at.s > at.s_before { left } else { 0.0 };
+        let rho = at.oil.density_atm();
+        if let Some(d) = &mut state.march.deposit {
+            d.step(at.s_before, at.s, rho, taken, left);
+        }
+        let liner = match (
+            &mut state.march.deposit,
+            state.march.films.tracks.first_mut(),
+        ) {
+            (Some(d), _) => d,
+            (None, Some(t)) => match &mut t.liner {
+                Some(l) => l,
+                None => return,
+            },
+            (None, None) => return,
+        };
+        let geo = &case.geometry;
+        let stroke = geo.stroke_m();
+        let crown_s = at.s - 0.5 * case.profile.axial_height_m - ev.top_land_height_m;
+        let t_gas = at.p_cyl * geo.volume_m3(at.crank)
+            / (ev.charge_mass_kg * super::evaporation::GAS_R_J_KG_K);
+        let mean_speed = stroke * self.grid.omega / std::f64::consts::PI;
+        let beta =
+            super::evaporation::mass_transfer_coefficient(at.p_cyl, t_gas, geo.bore_m, mean_speed);
+        let vol = ev.volatility;
+        let lt = &case.liner_temperature;
+        let e = liner.evaporate(crown_s, at.dt, |s| {
+            beta * vol.vapour_density_kg_m3(lt.at(s, stroke))
+        });
+        state.records.evaporated[at.k] = e;
+        state.records.evaporation_rate[at.k] = e / at.dt;
     }
 
     /// Step the rings below the top ring with the pressures of the step the top
@@ -1223,6 +1308,9 @@ impl<'a> Cycle<'a> {
             steps: r.steps.clone(),
             pack: r.pack.clone(),
             pack_summary: pack,
+            evaporated: case.evaporation.map(|_| r.evaporated.clone()),
+            evaporation_rate: case.evaporation.map(|_| r.evaporation_rate.clone()),
+            past_top: case.evaporation.map(|_| r.past_top.clone()),
             summary,
             diagnostics,
             circumferential: r.trace.clone().map(CircumferentialTrace::finish),

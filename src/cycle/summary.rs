@@ -149,8 +149,8 @@ pub struct LinerOilBalance {
     pub to_top_land_kg_per_m: f64,
     /// Passed to the rings below (left on upstrokes, pushed to BDC) [kg/m].
     pub to_rings_below_kg_per_m: f64,
-    /// |laid - met on the liner - change of the liner's oil| / laid: the liner
-    /// conserves the oil laid on it [-].
+    /// |laid - met on the liner - evaporated - change of the liner's oil| /
+    /// laid: the liner conserves the oil laid on it [-].
     pub liner_residual: f64,
     /// |taken - left| / taken: over a periodic cycle the film gives back what it
     /// takes, to its time discretisation [-].
@@ -170,7 +170,8 @@ pub fn liner_balance(liner: &super::liner_oil::LinerOil, held_at_start: f64) -> 
         left_kg_per_m: c.left,
         to_top_land_kg_per_m: c.to_top_land,
         to_rings_below_kg_per_m: c.to_rings_below,
-        liner_residual: (c.laid - c.met_cells - held).abs() / c.laid.abs().max(1e-300),
+        liner_residual: (c.laid - c.met_cells - c.evaporated - held).abs()
+            / c.laid.abs().max(1e-300),
         ring_residual: (c.taken - c.left).abs() / c.taken.abs().max(1e-300),
     }
 }
@@ -322,6 +323,9 @@ pub struct RingSummary {
     pub fallback_steps: usize,
     /// Largest film mass balance residual of its faces (relative).
     pub max_mass_balance_residual: f64,
+    /// Oil its uppermost face left on the liner above the ring on the
+    /// downstrokes: the oil it lets up the liner [kg/m per cycle].
+    pub oil_left_above_kg_per_m: f64,
 }
 
 /// The figures of each ring below the top ring (in the order of their first
@@ -349,6 +353,14 @@ pub fn pack_summary(
                 .map(|(_, s)| s)
                 .collect();
             let work: f64 = faces.iter().map(|f| land_friction_work(f, grid)).sum();
+            let uppermost = lands
+                .iter()
+                .zip(steps)
+                .filter(|(l, _)| l.ring == ring)
+                .min_by(|a, b| a.0.depth_below_top_m.total_cmp(&b.0.depth_below_top_m))
+                .map_or(0.0, |(_, s)| {
+                    s.iter().map(|r| r.oil_left_above_kg_per_m).sum()
+                });
             let mut s = RingSummary {
                 ring,
                 friction_work_j: work,
@@ -361,6 +373,7 @@ pub fn pack_summary(
                 boundary_friction_share: 0.0,
                 failed_steps: 0,
                 fallback_steps: 0,
+                oil_left_above_kg_per_m: uppermost,
                 max_mass_balance_residual: nan_max(
                     faces
                         .iter()

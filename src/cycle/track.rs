@@ -159,10 +159,11 @@ impl Track {
     }
 
     /// Keep the solved film as the history of the next step; returns the film's
-    /// mass balance residual (relative). With a tracked liner, `sweep` (the
-    /// ring's distance from TDC before and after the step [m]) books the oil the
-    /// film took in and let out over the step of `dt` [s]. `solver` is the
-    /// track's film solver.
+    /// mass balance residual (relative) and the oil its leading edge took in and
+    /// its trailing edge let out over the step of `dt` [s] (kg/m, by `sweep`:
+    /// the ring's distance from TDC before and after the step [m]). With a
+    /// tracked liner, those are booked on it. `solver` is the track's film
+    /// solver.
     pub fn advance(
         &mut self,
         solver: &mut FilmSolver,
@@ -170,23 +171,38 @@ impl Track {
         theta_inlet: f64,
         dt: f64,
         sweep: (f64, f64),
-    ) -> f64 {
+    ) -> Advanced {
         self.predictor.record(&self.state, dt);
         let cond = c.with(&self.mass_hist, theta_inlet);
         let bal = solver.mass_balance(&cond, &self.state);
+        // Leading edge: the lower one on a downstroke (the sweep, not the sign
+        // of u at the step's end, which is -0 at TDC).
+        let (taken, left) = if sweep.1 >= sweep.0 {
+            (bal.q_lower, bal.q_upper)
+        } else {
+            (-bal.q_upper, -bal.q_lower)
+        };
         if let Some(l) = &mut self.liner {
-            // Leading edge: the lower one on a downstroke (the sweep, not the
-            // sign of u at the step's end, which is -0 at TDC).
-            let (taken, left) = if sweep.1 >= sweep.0 {
-                (bal.q_lower, bal.q_upper)
-            } else {
-                (-bal.q_upper, -bal.q_lower)
-            };
             l.step(sweep.0, sweep.1, c.oil.density_atm(), taken * dt, left * dt);
         }
         solver.stored_mass(&cond, &self.state, &mut self.mass_next);
         self.mass_prev2.copy_from_slice(&self.mass_prev);
         self.mass_prev.copy_from_slice(&self.mass_next);
-        bal.relative_residual
+        Advanced {
+            residual: bal.relative_residual,
+            taken_kg_per_m: taken * dt,
+            left_kg_per_m: left * dt,
+        }
     }
+}
+
+/// What [`Track::advance`] found of the step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Advanced {
+    /// The film's mass balance residual (relative).
+    pub residual: f64,
+    /// Oil taken in through the leading edge [kg/m].
+    pub taken_kg_per_m: f64,
+    /// Oil let out through the trailing edge [kg/m].
+    pub left_kg_per_m: f64,
 }

@@ -168,6 +168,20 @@ summary! {
     /// The oil ring's smallest minimum film, of either land [um] (the marine
     /// engine: of rings 3 and 4).
     oil_ring_min_film_um: Option<f64> => OilRingMinFilmUm,
+    /// Oil evaporating from the liner into the chamber [g/h]: the part of the
+    /// lube oil consumption that the oil the top ring leaves on the liner
+    /// gives (seed 001 eq 26; `1d`, null in `2d`).
+    oil_evaporation_g_per_h: Option<f64> => OilEvaporationGPerH,
+    /// Oil the top ring leaves on the liner above itself on its downstrokes,
+    /// carried up past it by the liner film [mg per cycle] (`1d`): the oil it
+    /// meets again on its upstrokes, less what evaporates.
+    oil_past_top_ring_mg_per_cycle: Option<f64> => OilPastTopRingMgPerCycle,
+    /// Oil the second ring lets up the liner on its downstrokes [mg per cycle].
+    oil_past_second_ring_mg_per_cycle: Option<f64> => OilPastSecondRingMgPerCycle,
+    /// Oil the oil ring (its upper land; the marine engine: ring 3) lets up
+    /// the liner on its downstrokes: the oil it lets into the pack [mg per
+    /// cycle].
+    oil_past_oil_ring_mg_per_cycle: Option<f64> => OilPastOilRingMgPerCycle,
 }
 
 /// Traces over the cycle at the crank step.
@@ -212,6 +226,9 @@ pub struct TracesOut {
     pub liner_temperature_c: Vec<f64>,
     /// Piston velocity, + toward the head [m/s].
     pub piston_velocity_m_per_s: Vec<f64>,
+    /// Oil evaporating from the liner [mg/s] (`1d`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub oil_evaporation_mg_per_s: Option<Vec<f64>>,
     /// Each ring below the top ring: its friction, film and the pressures
     /// around it.
     #[serde(skip_serializing_if = "Vec::is_empty")]
@@ -597,6 +614,8 @@ pub struct ModeOut {
 pub fn response(r: &Resolved, out: &CycleResult) -> EvalResponse {
     let s = &out.summary;
     let d = &out.diagnostics;
+    let circumference = std::f64::consts::PI * r.case.geometry.bore_m;
+    let ps = &out.pack_summary;
     let traces = r.include_traces.then(|| {
         let st = &out.steps;
         let col =
@@ -621,9 +640,30 @@ pub fn response(r: &Resolved, out: &CycleResult) -> EvalResponse {
             liner_temperature_c: col(&|x| x.liner_temperature_k - 273.15),
             piston_velocity_m_per_s: col(&|x| x.piston_velocity),
             pack: pack::traces_out(&r.case.pack_lands, out),
+            oil_evaporation_mg_per_s: out
+                .evaporation_rate
+                .as_ref()
+                .map(|e| e.iter().map(|m| m * circumference * 1e6).collect()),
         }
     });
-    let ps = &out.pack_summary;
+    let cycles_per_hour = r.case.speed_rpm * 60.0 / (r.case.geometry.strokes.cycle_deg() / 360.0);
+    // [kg per cycle] -> [g/h].
+    let g_per_h = |kg: f64| kg * 1e3 * cycles_per_hour;
+    let top_length = r.case.ring.face_length(r.case.geometry.bore_m);
+    let lower_length = |kind| {
+        r.case
+            .pack_lands
+            .iter()
+            .find(|l| l.ring == kind)
+            .map_or(0.0, |l| l.face_length_m)
+    };
+    let past = |kind: crate::model::PackRingKind| {
+        pack::ring(ps, kind).map(|p| p.oil_left_above_kg_per_m * lower_length(kind) * 1e6)
+    };
+    let below_second = ps
+        .iter()
+        .find(|p| p.ring != crate::model::PackRingKind::Second)
+        .map(|p| p.ring);
     let second = pack::ring(ps, crate::model::PackRingKind::Second);
     let lower = pack::lower_rings(ps);
     let pack_power = s.friction_power_w + ps.iter().map(|p| p.friction_power_w).sum::<f64>();
@@ -679,6 +719,16 @@ pub fn response(r: &Resolved, out: &CycleResult) -> EvalResponse {
             oil_ring_fmep_kpa: lower.map(|l| l.1 * 1e-3),
             oil_ring_friction_power_w: lower.map(|l| l.0),
             oil_ring_min_film_um: lower.map(|l| l.2 * 1e6),
+            oil_evaporation_g_per_h: out
+                .evaporated
+                .as_ref()
+                .map(|e| g_per_h(e.iter().sum::<f64>() * circumference)),
+            oil_past_top_ring_mg_per_cycle: out
+                .past_top
+                .as_ref()
+                .map(|e| e.iter().sum::<f64>() * top_length * 1e6),
+            oil_past_second_ring_mg_per_cycle: past(crate::model::PackRingKind::Second),
+            oil_past_oil_ring_mg_per_cycle: below_second.and_then(past),
         },
         traces,
         diagnostics: DiagnosticsOut {
@@ -726,7 +776,7 @@ pub fn response(r: &Resolved, out: &CycleResult) -> EvalResponse {
             .circumferential
             .as_ref()
             .map(|c| circumferential_out(c, &out.steps, r.include_traces)),
-        pack: pack::rings_out(ps),
+        pack: pack::rings_out(ps, &r.case.pack_lands),
     }
 }
 
@@ -912,6 +962,12 @@ pub fn non_finite(resp: &EvalResponse) -> Vec<String> {
     if let Some(t) = &resp.traces {
         for (name, col) in t.columns() {
             note(format!("traces.{name}"), col.iter().all(|x| x.is_finite()));
+        }
+        if let Some(col) = &t.oil_evaporation_mg_per_s {
+            note(
+                "traces.oil_evaporation_mg_per_s".into(),
+                col.iter().all(|x| x.is_finite()),
+            );
         }
         for (k, ring) in t.pack.iter().enumerate() {
             for (name, col) in ring.columns() {

@@ -32,11 +32,14 @@ pub struct PackRingOut {
     pub failed_steps: usize,
     /// Steps that needed the bracketed fallback (last cycle).
     pub fallback_steps: usize,
+    /// Oil its uppermost face left on the liner above the ring on the
+    /// downstrokes: the oil it lets up the liner [mg per cycle].
+    pub oil_left_above_mg_per_cycle: f64,
 }
 
 impl PackRingOut {
     /// Its real-valued figures, by name (as on the wire).
-    pub fn figures(&self) -> [(&'static str, f64); 7] {
+    pub fn figures(&self) -> [(&'static str, f64); 8] {
         [
             ("fmep_kpa", self.fmep_kpa),
             ("friction_power_w", self.friction_power_w),
@@ -45,6 +48,10 @@ impl PackRingOut {
             ("peak_friction_n", self.peak_friction_n),
             ("peak_friction_crank_deg", self.peak_friction_crank_deg),
             ("boundary_friction_share", self.boundary_friction_share),
+            (
+                "oil_left_above_mg_per_cycle",
+                self.oil_left_above_mg_per_cycle,
+            ),
         ]
     }
 }
@@ -83,11 +90,17 @@ impl PackRingTraceOut {
     }
 }
 
-/// The figures of each ring.
-pub fn rings_out(summary: &[RingSummary]) -> Vec<PackRingOut> {
+/// The figures of each ring (its faces in `lands`).
+pub fn rings_out(summary: &[RingSummary], lands: &[PackLand]) -> Vec<PackRingOut> {
     summary
         .iter()
         .map(|s| PackRingOut {
+            oil_left_above_mg_per_cycle: s.oil_left_above_kg_per_m
+                * 1e6
+                * lands
+                    .iter()
+                    .find(|l| l.ring == s.ring)
+                    .map_or(0.0, |l| l.face_length_m),
             ring: s.ring.name(),
             fmep_kpa: s.fmep_pa * 1e-3,
             friction_power_w: s.friction_power_w,

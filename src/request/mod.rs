@@ -512,7 +512,7 @@ fn resolve_with(req: &EvalRequest, build_table: bool) -> Result<Resolved, InputE
     let cycle_deg = geometry.strokes.cycle_deg();
     let design = design::resolve_design(&req.design.unwrap_or_default(), &preset)?;
     let speed = range::SPEED_RPM.check(op.speed_rpm.unwrap_or(preset.operating.speed_rpm))?;
-    let lubricant = oil::resolve_oil(&preset, op.oil.as_ref())?;
+    let (lubricant, volatile_boiling_k) = oil::resolve_oil(&preset, op.oil.as_ref())?;
     let cylinder = engine::resolve_cylinder(&op, &preset, &geometry)?;
     let liner_temperature =
         operating::liner_temperature(&op, &preset, &geometry, &cylinder, &lubricant)?;
@@ -557,6 +557,8 @@ fn resolve_with(req: &EvalRequest, build_table: bool) -> Result<Resolved, InputE
         !deactivated,
     )?;
     let solver = solver::resolve_solver(&sv, &preset)?;
+    let evaporation = (sv.fidelity != Some(FidelityInput::TwoD))
+        .then(|| pack::evaporation(&preset, volatile_boiling_k, &geometry, &cylinder_pressure));
     let circumferential = circumferential::resolve_circumferential(
         &sv,
         &op,
@@ -591,6 +593,7 @@ fn resolve_with(req: &EvalRequest, build_table: bool) -> Result<Resolved, InputE
         oil_supply_m,
         liner_oil_tracked,
         solver,
+        evaporation,
         emissions,
         circumferential,
         trapped_charge,

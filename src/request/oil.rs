@@ -15,11 +15,16 @@ const DEFAULT_DENSITY_KG_M3: f64 = 860.0;
 const DEFAULT_THERMAL_EXPANSION_PER_K: f64 = 6.5e-4;
 /// Eyring stress of an oil that does not give one [MPa].
 const DEFAULT_EYRING_STRESS_MPA: f64 = 2.0;
-/// The lubricant of the request: a named oil or properties over the preset's oil.
+/// Normal boiling point of the volatile pseudo-component of an oil that does not
+/// give one [C] (n-docosane).
+const DEFAULT_VOLATILE_BOILING_POINT_C: f64 = 369.0;
+
+/// The lubricant of the request (a named oil or properties over the preset's
+/// oil) and the normal boiling point of its volatile pseudo-component [K].
 pub(super) fn resolve_oil(
     preset: &Preset,
     oil: Option<&OilInput>,
-) -> Result<Lubricant, InputError> {
+) -> Result<(Lubricant, f64), InputError> {
     let base = match preset.operating.oil {
         OilPreset::Named(n) => presets::named_oil(n).unwrap_or_default(),
         OilPreset::Properties(p) => p,
@@ -68,6 +73,7 @@ pub(super) fn resolve_oil(
             take!(pressure_viscosity_per_gpa);
             take!(thermal_expansion_per_k);
             take!(eyring_stress_mpa);
+            take!(volatile_boiling_point_c);
             out
         }
     };
@@ -107,7 +113,12 @@ pub(super) fn resolve_oil(
             ))
         }
     };
-    Ok(Lubricant {
+    let boiling_k = range::OIL_VOLATILE_BOILING_POINT_C.check(
+        props
+            .volatile_boiling_point_c
+            .unwrap_or(DEFAULT_VOLATILE_BOILING_POINT_C),
+    )? + 273.15;
+    let lubricant = Lubricant {
         viscosity_temperature: vt,
         alpha0_per_pa: range::OIL_PRESSURE_VISCOSITY_PER_GPA.check(
             props
@@ -125,5 +136,6 @@ pub(super) fn resolve_oil(
         eyring_stress_pa: range::OIL_EYRING_STRESS_MPA
             .check(props.eyring_stress_mpa.unwrap_or(DEFAULT_EYRING_STRESS_MPA))?
             * 1e6,
-    })
+    };
+    Ok((lubricant, boiling_k))
 }

@@ -7,6 +7,7 @@ use super::design::Design;
 use super::engine::EngineConfig;
 use super::error::{fmt_num, InputError};
 use super::{range, OperatingInput, GAS_CONSTANT, GAS_GAMMA};
+use crate::cycle::evaporation::{Evaporation, Volatility};
 use crate::engine::{Geometry, LinerTemperature, PressureTrace};
 use crate::gas::pack::Node;
 use crate::gas::pack::{groove_volume_m3, land_volume_m3};
@@ -267,4 +268,23 @@ pub(super) fn trapped_charge(
             bdc_pressure_pa: t.bdc_pressure_pa,
         },
     ))
+}
+
+/// What the oil's evaporation from the liner needs (`1d`; docs/model.md §16):
+/// the volatile pseudo-component boiling at `volatile_boiling_k` [K], the top
+/// land's height and the cylinder's charge, taken at the BDC before firing at
+/// the intake temperature from `cylinder`'s pressure there.
+pub(super) fn evaporation(
+    preset: &Preset,
+    volatile_boiling_k: f64,
+    geometry: &Geometry,
+    cylinder: &PressureTrace,
+) -> Evaporation {
+    let bdc = geometry.strokes.cycle_deg() - 180.0;
+    Evaporation {
+        volatility: Volatility::from_boiling_point(volatile_boiling_k),
+        top_land_height_m: preset.pack.land_height_mm[0] * 1e-3,
+        charge_mass_kg: cylinder.at(bdc) * geometry.volume_m3(bdc)
+            / (super::CHARGE_GAS_CONSTANT * super::INTAKE_TEMPERATURE_K),
+    }
 }

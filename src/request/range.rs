@@ -89,6 +89,7 @@ ranges! {
     OIL_DENSITY_KG_M3 = ("operating.oil.density_kg_m3", 600.0, 1200.0, "kg/m^3");
     OIL_THERMAL_EXPANSION_PER_K = ("operating.oil.thermal_expansion_per_k", 0.0, 2e-3, "1/K");
     OIL_EYRING_STRESS_MPA = ("operating.oil.eyring_stress_mpa", 0.05, 100.0, "MPa");
+    OIL_VOLATILE_BOILING_POINT_C = ("operating.oil.volatile_boiling_point_c", 200.0, 700.0, "C");
     CRANK_STEP_DEG = ("solver.crank_step_deg", 0.05, 5.0, "deg");
     /// The lower end is `solver.crank_step_deg`.
     MAX_CRANK_STEP_DEG = ("solver.max_crank_step_deg", 0.05, 20.0, "deg (at least solver.crank_step_deg)");
