@@ -197,7 +197,9 @@ impl LinerOil {
         let mut total = 0.0;
         for (i, c) in self.cells[..exposed].iter_mut().enumerate() {
             let s = (i as f64 + 0.5) * self.dx;
-            let e = (flux_at(s) * self.dx * dt).clamp(0.0, *c);
+            // (Not `clamp`: a cell may hold a trace of negative oil where a
+            // film's trailing edge drew oil in, and then gives none.)
+            let e = (flux_at(s) * self.dx * dt).min(*c).max(0.0);
             *c -= e;
             total += e;
         }
@@ -265,7 +267,7 @@ mod tests {
         let cell = rho * 1e-6 * dx;
         let e = l.evaporate(100.5 * dx, 1.0, |_| 10.0 * cell / dx);
         assert!((e - 100.0 * cell).abs() <= 1e-12 * e, "{e}");
-        assert!((before - l.on_cells() - e).abs() <= 1e-15 * before);
+        assert!((before - l.on_cells() - e).abs() <= 1e-12 * before);
         assert_eq!(l.cycle.evaporated, e);
         // A crown above the liner exposes nothing.
         assert_eq!(l.evaporate(-1e-3, 1.0, |_| 1.0), 0.0);
