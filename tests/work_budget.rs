@@ -115,8 +115,9 @@ fn a_solve_that_fails_is_stopped_once_its_work_passes_the_limit() {
     );
     // A limit the estimate passes, but the work does not: stopped, the error
     // naming the solver settings, the work done and the limit.
-    let limit = 2.0 * estimate;
-    assert!(limit < done);
+    println!("{done:e} done, {estimate:e} estimated");
+    let limit = 0.5 * (estimate + done);
+    assert!(estimate < limit && limit < done);
     let budget = Budget::new(limit);
     match evaluate_with(&common::request(FAILING), &budget, None) {
         Err(EvalError::Input(e)) => {

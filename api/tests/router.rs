@@ -723,16 +723,17 @@ async fn an_evaluation_past_its_time_limit_is_stopped_and_answered_504() {
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn work_past_max_work_is_stopped_though_the_estimate_allowed_it() {
     let dir = data_dir("budget");
-    // The failing ring is estimated at 5.5e5 units and does about 1.5e6.
-    let app = one_worker(&dir, 1e6, Duration::from_secs(600)).await;
+    // The failing ring is estimated at 1.35e6 units (the top ring and the
+    // three faces below it) and does about 2.6e6.
+    let app = one_worker(&dir, 2e6, Duration::from_secs(600)).await;
     let body = r#"{"design":{"axial_height_mm":0.3,"tension_n":5000}}"#;
     let a = call(&app, "POST", "/v1/evaluations", body, None).await;
     let p = a.problem(422);
     assert_eq!(p["field"], "solver");
     assert!(p["detail"].as_str().unwrap().contains("max_work"), "{p}");
-    assert!(p["allowed"].as_str().unwrap().contains("1.000e6"), "{p}");
+    assert!(p["allowed"].as_str().unwrap().contains("2.000e6"), "{p}");
     let done: f64 = p["value"].as_str().unwrap().parse().unwrap();
     // (The work done to the three figures the problem gives: past the limit.)
-    assert!(done >= 1e6, "{p}");
+    assert!(done >= 2e6, "{p}");
     let _ = std::fs::remove_dir_all(&dir);
 }

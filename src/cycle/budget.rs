@@ -40,6 +40,14 @@ pub const FILM_UNITS_PER_NODE_ITERATION: f64 = 0.38;
 /// Units of one film solve (its load integrals), a node.
 pub const FILM_UNITS_PER_NODE_SOLVE: f64 = 0.76;
 
+/// The units of a film of `nodes` nodes that took `iterations` Newton
+/// iterations over `solves` solves.
+pub fn film_units(nodes: usize, iterations: usize, solves: usize) -> f64 {
+    nodes as f64
+        * (iterations as f64 * FILM_UNITS_PER_NODE_ITERATION
+            + solves as f64 * FILM_UNITS_PER_NODE_SOLVE)
+}
+
 /// Units of one Newton iteration of the gas pack's pressures.
 pub const GAS_UNITS_PER_ITERATION: f64 = 0.38;
 

@@ -27,7 +27,6 @@ use super::budget::{self, Budget};
 use super::load_balance::solve_step;
 use super::track::{Common, Track};
 use super::{film_solver_for, GtLaw};
-use crate::film::friction::friction;
 use crate::film::{FilmSolver, FilmState, StepConditions};
 use crate::gas::pack::Node;
 use crate::model::{Case, PackLand};
@@ -228,31 +227,15 @@ impl<'a> PackRings<'a> {
                 // As the top ring's: a failed step keeps the last step's film.
                 t.state.clone_from(&t.film_before);
             }
-            let cond = common.with(&t.mass_hist, theta_inlet);
-            t.eta_node
-                .copy_from_slice(sv.node_viscosity(&cond, &t.state));
-            t.pc_node
-                .copy_from_slice(sv.node_cavity_pressure(&cond, &t.state));
-            let fr = friction(
-                sv.grid(),
-                &t.state,
-                &cond,
-                sv.roughness(),
-                case.solver.cavitation,
-                law,
-                case.surfaces.boundary_shear_coefficient,
-                Some(&t.eta_node),
-                &t.pc_node,
-            );
+            let fr = t.film_friction(sv, &common, theta_inlet, case, law);
             let sweep = (at.s_before + depth, at.s + depth);
             let adv = t.advance(sv, &common, theta_inlet, at.dt, sweep);
             if let Some(b) = budget {
-                let nodes = sv.grid().len() as f64;
-                b.charge(
-                    nodes
-                        * (solved.iterations as f64 * budget::FILM_UNITS_PER_NODE_ITERATION
-                            + solved.solves as f64 * budget::FILM_UNITS_PER_NODE_SOLVE),
-                );
+                b.charge(budget::film_units(
+                    sv.grid().len(),
+                    solved.iterations,
+                    solved.solves,
+                ));
             }
             let len = land.face_length_m;
             let f = (fr.viscous + fr.boundary) * len;

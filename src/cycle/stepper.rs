@@ -51,7 +51,7 @@ use super::{
     circumferential, contact_law, film_solver, summary, time_grid, CircumferentialTrace, CrankGrid,
     CycleResult, GtLaw, StepRecord,
 };
-use crate::film::friction::{friction, FrictionPerLength};
+use crate::film::friction::FrictionPerLength;
 use crate::film::{Cavitation, FilmSolver, FilmState, StepConditions};
 use crate::gas::collapse::FaceLoad;
 use crate::gas::network::StepOutput;
@@ -477,12 +477,10 @@ impl<'a> Cycle<'a> {
     /// solves and their Newton iterations ([`budget`]).
     fn charge(&self, gas_iterations: usize, film: &StepOutcome) {
         if let Some(b) = self.budget {
-            let nodes = self.solvers[0].grid().len() as f64;
+            let nodes = self.solvers[0].grid().len();
             b.charge(
                 gas_iterations as f64 * budget::GAS_UNITS_PER_ITERATION
-                    + nodes
-                        * (film.iterations as f64 * budget::FILM_UNITS_PER_NODE_ITERATION
-                            + film.solves as f64 * budget::FILM_UNITS_PER_NODE_SOLVE),
+                    + budget::film_units(nodes, film.iterations, film.solves),
             );
         }
     }
@@ -1031,23 +1029,7 @@ impl<'a> Cycle<'a> {
             &mut films.tracks,
             &mut self.solvers,
             &films.rep,
-            |j, t, sv| {
-                let c = common.with(&t.mass_hist, th[j]);
-                t.eta_node.copy_from_slice(sv.node_viscosity(&c, &t.state));
-                t.pc_node
-                    .copy_from_slice(sv.node_cavity_pressure(&c, &t.state));
-                friction(
-                    sv.grid(),
-                    &t.state,
-                    &c,
-                    sv.roughness(),
-                    case.solver.cavitation,
-                    law,
-                    case.surfaces.boundary_shear_coefficient,
-                    Some(&t.eta_node),
-                    &t.pc_node,
-                )
-            },
+            |j, t, sv| t.film_friction(sv, common, th[j], case, law),
         );
         for (j, f) in solved.into_iter().enumerate() {
             self.per_track[j] = f.unwrap_or(self.per_track[films.rep[j]]);

@@ -146,6 +146,36 @@ impl Track {
         }
     }
 
+    /// The friction of the solved film under the conditions `common` with the
+    /// inlet film fraction `theta_inlet` (seed 000 eq 12), with the viscosity
+    /// and the cavity pressure at its nodes kept on the track; `solver` is the
+    /// track's film solver.
+    pub fn film_friction(
+        &mut self,
+        solver: &mut FilmSolver,
+        common: &Common,
+        theta_inlet: f64,
+        case: &crate::model::Case,
+        law: &super::GtLaw,
+    ) -> crate::film::friction::FrictionPerLength {
+        let c = common.with(&self.mass_hist, theta_inlet);
+        self.eta_node
+            .copy_from_slice(solver.node_viscosity(&c, &self.state));
+        self.pc_node
+            .copy_from_slice(solver.node_cavity_pressure(&c, &self.state));
+        crate::film::friction::friction(
+            solver.grid(),
+            &self.state,
+            &c,
+            solver.roughness(),
+            case.solver.cavitation,
+            law,
+            case.surfaces.boundary_shear_coefficient,
+            Some(&self.eta_node),
+            &self.pc_node,
+        )
+    }
+
     /// Take the film and its history from `other`, a track that was solved with
     /// the same inputs (the same result, without solving again).
     pub fn copy_from(&mut self, other: &Track) {

@@ -812,7 +812,8 @@ pub fn check_work(req: &EvalRequest, r: &Resolved, max_work: f64) -> Result<(), 
         allowed: format!("a work estimate of at most {max_work:.3e}"),
         message: format!(
             "the solver settings ask for about {w:.3e} units of work (max_cycles x crank \
-             steps x axial nodes x (1 + nodes/250), plus the gas sub-steps); this service \
+             steps x axial nodes x (1 + nodes/250) for each ring face, plus the gas \
+             sub-steps); this service \
              takes at most {max_work:.3e} per evaluation: fewer solver.axial_nodes, \
              solver.max_cycles or (2d) solver.circumferential_nodes, or a coarser \
              solver.crank_step_deg"
