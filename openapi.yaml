@@ -2055,12 +2055,19 @@ components:
       - boundary_friction_share
       - failed_steps
       - fallback_steps
+      - collapsed_share
       - oil_left_above_mg_per_cycle
       properties:
         boundary_friction_share:
           type: number
           format: double
           description: Boundary share of its friction work [-].
+        collapsed_share:
+          type: number
+          format: double
+          description: |-
+            Share of the cycle a face of the ring spends collapsed: pushed off the
+            liner by the gas around it (reverse flow), no film, no friction [-].
         failed_steps:
           type: integer
           description: Steps at which a face's film did not converge (last cycle).

@@ -171,3 +171,31 @@ fn the_lower_rings_design_is_checked_where_it_enters() {
         assert_eq!(e.field, format!("design.{field}"), "{e:?}");
     }
 }
+
+#[test]
+fn a_second_ring_under_reverse_pressure_is_pushed_off_not_failed() {
+    // The diesel at 1800 rpm: after the expansion the third land holds more gas
+    // than the second; the second ring's face is pushed off the liner.
+    let r =
+        eval(r#"{"preset":"diesel-95x117","operating":{"speed_rpm":1800},"include_traces":true}"#);
+    let second = &r.pack[0];
+    assert_eq!(second.ring, "second");
+    assert!(second.collapsed_share > 0.05, "{}", second.collapsed_share);
+    assert_eq!(r.diagnostics.pack_failed_steps, 0);
+    let t = &r.traces.as_ref().unwrap().pack[0];
+    let mut off = 0;
+    for k in 0..t.friction_n.len() {
+        if t.friction_n[k] == 0.0 {
+            off += 1;
+            // Off the liner only where the pressure below the ring exceeds the
+            // pressure above and behind it.
+            assert!(
+                t.below_pressure_bar[k] > t.back_pressure_bar[k],
+                "step {k}: {} below, {} behind",
+                t.below_pressure_bar[k],
+                t.back_pressure_bar[k]
+            );
+        }
+    }
+    assert!(off > 0);
+}

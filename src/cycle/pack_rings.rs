@@ -15,6 +15,14 @@
 //! Friction is seed 000 eq 12 on each face, its whole-ring force the force per
 //! length times pi D - g_hot.
 //!
+//! **Collapse.** Where the gas around a face carries more than presses the
+//! ring on the liner at every film (the third land above the second land's
+//! pressure, behind the second ring: reverse flow), the ring is pushed off the
+//! liner radially, as the top ring is ([`crate::gas::collapse`]): the face
+//! keeps its last film, carries no load and has no friction; the step is
+//! recorded as collapsed, not failed. Its gas gap is not given to the gas
+//! model (the top ring's is).
+//!
 //! **Coupling** (our simplification, named): the lower rings are stepped after
 //! the top ring's film-gas coupling has converged, with that step's pressures;
 //! their friction does not move the second ring in its groove (the gas model
@@ -27,6 +35,7 @@ use super::budget::{self, Budget};
 use super::load_balance::solve_step;
 use super::track::{Common, Track};
 use super::{film_solver_for, GtLaw};
+use crate::film::friction::FrictionPerLength;
 use crate::film::{FilmSolver, FilmState, StepConditions};
 use crate::gas::pack::Node;
 use crate::model::{Case, PackLand};
@@ -54,8 +63,13 @@ pub struct LandStep {
     pub back_pa: f64,
     /// See `above_pa`.
     pub below_pa: f64,
-    /// Film and load balance converged.
+    /// Film and load balance converged, or the ring is collapsed.
     pub converged: bool,
+    /// The gas around the face carries more than presses the ring on the
+    /// liner at every film the search tried (the face pushed off: radial
+    /// collapse, `load_balance::StepOutcome::pushed_off`): no film, no
+    /// friction.
+    pub collapsed: bool,
     /// The bracketed fallback ran.
     pub used_fallback: bool,
     /// Newton iterations of the step.
@@ -223,11 +237,17 @@ impl<'a> PackRings<'a> {
             let cond = common.with(&t.mass_hist, theta_inlet);
             let load = (land.elastic_pressure_pa + back) * land.profile.axial_height_m;
             let solved = solve_step(sv, &cond, &mut t.state, load, &law.gt, sigma);
+            let collapsed = !solved.converged && solved.pushed_off;
             if !solved.converged {
-                // As the top ring's: a failed step keeps the last step's film.
+                // As the top ring's: a failed (or collapsed) step keeps the
+                // last step's film.
                 t.state.clone_from(&t.film_before);
             }
-            let fr = t.film_friction(sv, &common, theta_inlet, case, law);
+            let fr = if collapsed {
+                FrictionPerLength::default()
+            } else {
+                t.film_friction(sv, &common, theta_inlet, case, law)
+            };
             let sweep = (at.s_before + depth, at.s + depth);
             let adv = t.advance(sv, &common, theta_inlet, at.dt, sweep);
             if let Some(b) = budget {
@@ -250,11 +270,14 @@ impl<'a> PackRings<'a> {
                 above_pa: above,
                 back_pa: back,
                 below_pa: below,
-                converged: solved.converged,
+                converged: solved.converged || collapsed,
+                collapsed,
                 used_fallback: solved.used_fallback,
                 newton_iterations: solved.iterations,
                 load_residual: solved.load_residual,
-                mass_balance_residual: adv.residual,
+                // (A collapsed face's film was not solved: its balance is no
+                // measure, as the top ring's is not.)
+                mass_balance_residual: if collapsed { 0.0 } else { adv.residual },
                 oil_left_above_kg_per_m: if sweep.1 > sweep.0 {
                     adv.left_kg_per_m
                 } else {

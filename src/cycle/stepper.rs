@@ -10,7 +10,9 @@
 //!   tracked liner oil; the gas pack's pressures and ring lift; the face load of
 //!   the collapse balance; the first guess of the film-gas coupling; the current
 //!   cycle's records and the cycles before it that the periodicity test looks
-//!   back on. It is `Clone + Send + Sync` and owned by the caller.
+//!   back on; the films of the rings below the top ring ([`super::pack_rings`])
+//!   and, where the liner is not tracked, the oil the top ring leaves on it
+//!   (what evaporates, [`super::evaporation`]). It is `Clone + Send + Sync` and owned by the caller.
 //! * [`Cycle::step`] marches one crank node, [`Cycle::cycle`] one whole engine
 //!   cycle and then judges it ([`Periodicity`]: the cycle repeats the one before
 //!   it, or the march has settled into an orbit of up to [`MAX_ORBIT_CYCLES`]);
@@ -531,12 +533,10 @@ impl<'a> Cycle<'a> {
             leak_back_pa: 0.0,
             face_load: FaceLoad::LINEAR,
             pack: self.pack.cold(p0, self.grid.dt[0]),
-            deposit: None,
+            deposit: self
+                .wants_deposit()
+                .then(|| LinerOil::new(stroke, 0.0, oil.density_atm())),
         };
-        let mut march = march;
-        if self.wants_deposit() {
-            march.deposit = Some(LinerOil::new(stroke, 0.0, oil.density_atm()));
-        }
         CycleState {
             node: 0,
             march,

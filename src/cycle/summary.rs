@@ -321,6 +321,9 @@ pub struct RingSummary {
     pub failed_steps: usize,
     /// Steps at which a face needed the bracketed fallback.
     pub fallback_steps: usize,
+    /// Share of the cycle (by time) a face of the ring spends collapsed, off
+    /// the liner [-].
+    pub collapsed_share: f64,
     /// Largest film mass balance residual of its faces (relative).
     pub max_mass_balance_residual: f64,
     /// Oil its uppermost face left on the liner above the ring on the
@@ -373,6 +376,7 @@ pub fn pack_summary(
                 boundary_friction_share: 0.0,
                 failed_steps: 0,
                 fallback_steps: 0,
+                collapsed_share: 0.0,
                 oil_left_above_kg_per_m: uppermost,
                 max_mass_balance_residual: nan_max(
                     faces
@@ -384,7 +388,7 @@ pub fn pack_summary(
             for (k, w) in grid.weight_s.iter().enumerate() {
                 let crank = grid.crank_deg[k];
                 let mut force = 0.0;
-                let (mut failed, mut fallback) = (false, false);
+                let (mut failed, mut fallback, mut collapsed) = (false, false, false);
                 for f in &faces {
                     let r = &f[k];
                     if r.min_film_m < s.min_film_m {
@@ -394,6 +398,7 @@ pub fn pack_summary(
                     force += r.friction_n;
                     failed |= !r.converged;
                     fallback |= r.used_fallback;
+                    collapsed |= r.collapsed;
                     wb += (r.boundary_friction_n * r.piston_velocity).abs() * w;
                     wv += (r.viscous_friction_n * r.piston_velocity).abs() * w;
                 }
@@ -402,6 +407,9 @@ pub fn pack_summary(
                     s.peak_friction_crank_deg = crank;
                 }
                 s.failed_steps += usize::from(failed);
+                if collapsed {
+                    s.collapsed_share += w / period;
+                }
                 s.fallback_steps += usize::from(fallback);
             }
             s.boundary_friction_share = if wb + wv > 0.0 { wb / (wb + wv) } else { 0.0 };

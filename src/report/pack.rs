@@ -32,6 +32,9 @@ pub struct PackRingOut {
     pub failed_steps: usize,
     /// Steps that needed the bracketed fallback (last cycle).
     pub fallback_steps: usize,
+    /// Share of the cycle a face of the ring spends collapsed: pushed off the
+    /// liner by the gas around it (reverse flow), no film, no friction [-].
+    pub collapsed_share: f64,
     /// Oil its uppermost face left on the liner above the ring on the
     /// downstrokes: the oil it lets up the liner [mg per cycle].
     pub oil_left_above_mg_per_cycle: f64,
@@ -39,7 +42,7 @@ pub struct PackRingOut {
 
 impl PackRingOut {
     /// Its real-valued figures, by name (as on the wire).
-    pub fn figures(&self) -> [(&'static str, f64); 8] {
+    pub fn figures(&self) -> [(&'static str, f64); 9] {
         [
             ("fmep_kpa", self.fmep_kpa),
             ("friction_power_w", self.friction_power_w),
@@ -52,6 +55,7 @@ impl PackRingOut {
                 "oil_left_above_mg_per_cycle",
                 self.oil_left_above_mg_per_cycle,
             ),
+            ("collapsed_share", self.collapsed_share),
         ]
     }
 }
@@ -111,6 +115,7 @@ pub fn rings_out(summary: &[RingSummary], lands: &[PackLand]) -> Vec<PackRingOut
             boundary_friction_share: s.boundary_friction_share,
             failed_steps: s.failed_steps,
             fallback_steps: s.fallback_steps,
+            collapsed_share: s.collapsed_share,
         })
         .collect()
 }
