@@ -2066,8 +2066,9 @@ components:
           type: number
           format: double
           description: |-
-            Share of the cycle a face of the ring spends collapsed: pushed off the
-            liner by the gas around it (reverse flow), no film, no friction [-].
+            Share of the cycle at which a face of the ring is collapsed: pushed off
+            the liner by the gas around it (reverse flow), that face without film
+            or friction [-].
         failed_steps:
           type: integer
           description: Steps at which a face's film did not converge (last cycle).

@@ -32,8 +32,9 @@ pub struct PackRingOut {
     pub failed_steps: usize,
     /// Steps that needed the bracketed fallback (last cycle).
     pub fallback_steps: usize,
-    /// Share of the cycle a face of the ring spends collapsed: pushed off the
-    /// liner by the gas around it (reverse flow), no film, no friction [-].
+    /// Share of the cycle at which a face of the ring is collapsed: pushed off
+    /// the liner by the gas around it (reverse flow), that face without film
+    /// or friction [-].
     pub collapsed_share: f64,
     /// Oil its uppermost face left on the liner above the ring on the
     /// downstrokes: the oil it lets up the liner [mg per cycle].
