@@ -1,30 +1,9 @@
 //! The `ringpack` command line: the default evaluation, the presets listing, and
 //! bad input (exit code 2 and a JSON error on standard error naming the field).
 
-use std::io::Write;
-use std::process::{Command, Stdio};
+mod common;
 
-fn ringpack(args: &[&str], stdin: &str) -> (i32, String, String) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_ringpack"))
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("spawn ringpack");
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(stdin.as_bytes())
-        .unwrap();
-    let out = child.wait_with_output().unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use common::ringpack;
 
 #[test]
 fn empty_object_evaluates_the_default_preset() {
@@ -205,7 +184,7 @@ fn an_optimisation_killed_and_restarted_ends_where_an_uninterrupted_one_ends() {
     let ck = dir.join("job");
     let first = dir.join("job.0");
     let run = |args: &[&str]| {
-        Command::new(env!("CARGO_BIN_EXE_ringpack"))
+        std::process::Command::new(env!("CARGO_BIN_EXE_ringpack"))
             .args(args)
             .stdout(std::process::Stdio::piped())
             .stderr(std::process::Stdio::null())

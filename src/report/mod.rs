@@ -646,28 +646,7 @@ pub fn response(r: &Resolved, out: &CycleResult) -> EvalResponse {
                 .map(|e| e.iter().map(|m| m * circumference * 1e6).collect()),
         }
     });
-    let cycles_per_hour = r.case.speed_rpm * 60.0 / (r.case.geometry.strokes.cycle_deg() / 360.0);
-    // [kg per cycle] -> [g/h].
-    let g_per_h = |kg: f64| kg * 1e3 * cycles_per_hour;
-    let top_length = r.case.ring.face_length(r.case.geometry.bore_m);
-    let lower_length = |kind| {
-        r.case
-            .pack_lands
-            .iter()
-            .find(|l| l.ring == kind)
-            .map_or(0.0, |l| l.face_length_m)
-    };
-    let past = |kind: crate::model::PackRingKind| {
-        pack::ring(ps, kind).map(|p| p.oil_left_above_kg_per_m * lower_length(kind) * 1e6)
-    };
-    let below_second = ps
-        .iter()
-        .find(|p| p.ring != crate::model::PackRingKind::Second)
-        .map(|p| p.ring);
-    let second = pack::ring(ps, crate::model::PackRingKind::Second);
-    let lower = pack::lower_rings(ps);
-    let pack_power = s.friction_power_w + ps.iter().map(|p| p.friction_power_w).sum::<f64>();
-    let pack_fmep = s.fmep_pa + ps.iter().map(|p| p.fmep_pa).sum::<f64>();
+    let pf = pack::PackFigures::of(&r.case, out);
     let em = crate::emissions::ring::ring_emissions(
         &r.case,
         &out.steps,
@@ -711,24 +690,18 @@ pub fn response(r: &Resolved, out: &CycleResult) -> EvalResponse {
             crevice_unburnt_mg_per_cycle: em
                 .and_then(|e| e.crevice_unburnt_kg_per_cycle)
                 .map(|m| m * 1e6),
-            pack_fmep_kpa: pack_fmep * 1e-3,
-            pack_friction_power_w: pack_power,
-            second_ring_fmep_kpa: second.map(|p| p.fmep_pa * 1e-3),
-            second_ring_friction_power_w: second.map(|p| p.friction_power_w),
-            second_ring_min_film_um: second.map(|p| p.min_film_m * 1e6),
-            oil_ring_fmep_kpa: lower.map(|l| l.1 * 1e-3),
-            oil_ring_friction_power_w: lower.map(|l| l.0),
-            oil_ring_min_film_um: lower.map(|l| l.2 * 1e6),
-            oil_evaporation_g_per_h: out
-                .evaporated
-                .as_ref()
-                .map(|e| g_per_h(e.iter().sum::<f64>() * circumference)),
-            oil_past_top_ring_mg_per_cycle: out
-                .past_top
-                .as_ref()
-                .map(|e| e.iter().sum::<f64>() * top_length * 1e6),
-            oil_past_second_ring_mg_per_cycle: past(crate::model::PackRingKind::Second),
-            oil_past_oil_ring_mg_per_cycle: below_second.and_then(past),
+            pack_fmep_kpa: pf.pack_fmep_kpa,
+            pack_friction_power_w: pf.pack_friction_power_w,
+            second_ring_fmep_kpa: pf.second_ring_fmep_kpa,
+            second_ring_friction_power_w: pf.second_ring_friction_power_w,
+            second_ring_min_film_um: pf.second_ring_min_film_um,
+            oil_ring_fmep_kpa: pf.oil_ring_fmep_kpa,
+            oil_ring_friction_power_w: pf.oil_ring_friction_power_w,
+            oil_ring_min_film_um: pf.oil_ring_min_film_um,
+            oil_evaporation_g_per_h: pf.oil_evaporation_g_per_h,
+            oil_past_top_ring_mg_per_cycle: pf.oil_past_top_ring_mg_per_cycle,
+            oil_past_second_ring_mg_per_cycle: pf.oil_past_second_ring_mg_per_cycle,
+            oil_past_oil_ring_mg_per_cycle: pf.oil_past_oil_ring_mg_per_cycle,
         },
         traces,
         diagnostics: DiagnosticsOut {

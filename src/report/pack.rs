@@ -177,3 +177,67 @@ pub fn lower_rings(summary: &[RingSummary]) -> Option<(f64, f64, f64)> {
         )
     })
 }
+
+/// The summary's figures of the rings below the top ring and of the oil on the
+/// liner, in the response's units (see [`crate::report::SummaryOut`]).
+pub struct PackFigures {
+    pub pack_fmep_kpa: f64,
+    pub pack_friction_power_w: f64,
+    pub second_ring_fmep_kpa: Option<f64>,
+    pub second_ring_friction_power_w: Option<f64>,
+    pub second_ring_min_film_um: Option<f64>,
+    pub oil_ring_fmep_kpa: Option<f64>,
+    pub oil_ring_friction_power_w: Option<f64>,
+    pub oil_ring_min_film_um: Option<f64>,
+    pub oil_evaporation_g_per_h: Option<f64>,
+    pub oil_past_top_ring_mg_per_cycle: Option<f64>,
+    pub oil_past_second_ring_mg_per_cycle: Option<f64>,
+    pub oil_past_oil_ring_mg_per_cycle: Option<f64>,
+}
+
+impl PackFigures {
+    /// The figures of the run `out` of the case `case`.
+    pub fn of(case: &crate::model::Case, out: &CycleResult) -> Self {
+        let (s, ps) = (&out.summary, &out.pack_summary);
+        let cycles_per_hour = case.speed_rpm * 60.0 / (case.geometry.strokes.cycle_deg() / 360.0);
+        let circumference = std::f64::consts::PI * case.geometry.bore_m;
+        let top_length = case.ring.face_length(case.geometry.bore_m);
+        // The oil a ring lets up over its faces' contact length [mg/cycle].
+        let past = |kind: PackRingKind| {
+            let length = case
+                .pack_lands
+                .iter()
+                .find(|l| l.ring == kind)
+                .map_or(0.0, |l| l.face_length_m);
+            ring(ps, kind).map(|p| p.oil_left_above_kg_per_m * length * 1e6)
+        };
+        let below_second = ps
+            .iter()
+            .find(|p| p.ring != PackRingKind::Second)
+            .map(|p| p.ring);
+        let second = ring(ps, PackRingKind::Second);
+        let lower = lower_rings(ps);
+        PackFigures {
+            pack_fmep_kpa: (s.fmep_pa + ps.iter().map(|p| p.fmep_pa).sum::<f64>()) * 1e-3,
+            pack_friction_power_w: s.friction_power_w
+                + ps.iter().map(|p| p.friction_power_w).sum::<f64>(),
+            second_ring_fmep_kpa: second.map(|p| p.fmep_pa * 1e-3),
+            second_ring_friction_power_w: second.map(|p| p.friction_power_w),
+            second_ring_min_film_um: second.map(|p| p.min_film_m * 1e6),
+            oil_ring_fmep_kpa: lower.map(|l| l.1 * 1e-3),
+            oil_ring_friction_power_w: lower.map(|l| l.0),
+            oil_ring_min_film_um: lower.map(|l| l.2 * 1e6),
+            // [kg per m of circumference per cycle] -> [g/h].
+            oil_evaporation_g_per_h: out
+                .evaporated
+                .as_ref()
+                .map(|e| e.iter().sum::<f64>() * circumference * 1e3 * cycles_per_hour),
+            oil_past_top_ring_mg_per_cycle: out
+                .past_top
+                .as_ref()
+                .map(|e| e.iter().sum::<f64>() * top_length * 1e6),
+            oil_past_second_ring_mg_per_cycle: past(PackRingKind::Second),
+            oil_past_oil_ring_mg_per_cycle: below_second.and_then(past),
+        }
+    }
+}

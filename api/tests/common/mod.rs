@@ -139,3 +139,27 @@ pub fn is_problem(ct: &str, body: &str, status: u16) -> bool {
     let v: serde_json::Value = serde_json::from_str(body).unwrap_or_default();
     ct.starts_with("application/problem+json") && v["status"] == status && v["title"].is_string()
 }
+
+/// Run the `ringpack` binary with `args`, `stdin` on its standard input: its
+/// exit code, standard output and standard error.
+pub fn ringpack(args: &[&str], stdin: &str) -> (i32, String, String) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_ringpack"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("spawn ringpack");
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(stdin.as_bytes())
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
