@@ -49,8 +49,12 @@ pub const MAX_SUBSTEP_DEG: f64 = 0.0625;
 /// the deactivated SI cylinder at 5000 rpm its minimum film: docs/performance.md.)
 const COARSE_FACTOR: f64 = 2.0;
 /// Newton tolerance of the pressure solve: largest residual relative to the
-/// volume's storage and flow scale [-].
-const PRESSURE_TOLERANCE: f64 = 1e-10;
+/// volume's storage and flow scale [-]. Each sub-step's residuals add to the
+/// cycle's gas mass balance (module doc); at 1e-10 that reached 3.3e-7 of the
+/// diesel preset's net flow over its ~11,500 sub-steps, at 1e-12 it is below
+/// 1e-9 on every preset and across the envelope (issue 16 asks for 1e-8), for
+/// about one more Newton iteration where the solve had stopped short of it.
+const PRESSURE_TOLERANCE: f64 = 1e-12;
 /// Newton iteration limit of the pressure solve.
 const PRESSURE_MAX_ITERATIONS: usize = 60;
 /// Tolerance of the lift-pressure fixed point, relative to the side clearance.
@@ -1146,8 +1150,8 @@ mod tests {
         }
         let m1 = st.stored_mass(&pack);
         let rel = (min - mout - (m1 - m0)).abs() / min.abs().max(mout.abs());
-        // The Newton tolerance (1e-10 per volume and sub-step) bounds it.
-        assert!(rel < 1e-7, "{rel}");
+        // The Newton tolerance (1e-12 per volume and sub-step) bounds it.
+        assert!(rel < 1e-8, "{rel}");
         assert!(min > 0.0 && mout > 0.0);
         // With these pressures and the inertia at 3000 rpm the ring leaves its flank.
         assert!(moved);
