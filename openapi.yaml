@@ -996,6 +996,8 @@ components:
       - total_loss_power_w
       - friction_power_w
       - gas_leakage_power_w
+      - pack_friction_power_w
+      - pack_total_loss_power_w
       - modes
       properties:
         co_g_per_h:
@@ -1046,6 +1048,19 @@ components:
           - number
           - 'null'
           format: double
+        pack_friction_power_w:
+          type: number
+          format: double
+          description: |-
+            Friction of every ring of every cylinder (the top ring and the rings
+            below it) [W].
+        pack_total_loss_power_w:
+          type: number
+          format: double
+          description: |-
+            The whole packs' friction plus the gas leakage [W]. (The fuel's CDA
+            penalty stays on the top rings' losses, `total_loss_power_w`, as seed 000
+            defines it.)
         total_loss_power_w:
           type: number
           format: double

@@ -37,6 +37,26 @@ fn the_seed_000_study_directions() {
     // The active cylinders run with less residual gas: more NOx per kg of fuel.
     let act = &cda.modes[1].summary;
     assert!(act.ei_nox_g_per_kg.unwrap() > one.ei_nox_g_per_kg.unwrap());
+    // The whole packs (every ring of every cylinder) are the modes' sums, above
+    // the top rings' friction alone, and their losses add the leakage.
+    for e in [&normal, &cda] {
+        let sum: f64 = e
+            .modes
+            .iter()
+            .map(|m| m.cylinders as f64 * m.summary.pack_friction_power_w)
+            .sum();
+        assert!(
+            (e.pack_friction_power_w - sum).abs() <= 1e-12 * sum,
+            "{sum}"
+        );
+        assert!(e.pack_friction_power_w > 2.0 * e.friction_power_w);
+        let loss = e.pack_friction_power_w + e.gas_leakage_power_w;
+        assert!((e.pack_total_loss_power_w - loss).abs() <= 1e-12 * loss);
+    }
+    // Shutting two cylinders raises the packs' losses less than the top rings'
+    // (the lower rings' friction hardly depends on the load).
+    let pack_rise = cda.pack_total_loss_power_w / normal.pack_total_loss_power_w - 1.0;
+    assert!(pack_rise > 0.0 && pack_rise < rise, "{pack_rise} {rise}");
 }
 
 #[test]

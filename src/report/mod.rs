@@ -566,6 +566,13 @@ pub struct EngineOut {
     pub friction_power_w: f64,
     /// Gas leakage of all top rings [W].
     pub gas_leakage_power_w: f64,
+    /// Friction of every ring of every cylinder (the top ring and the rings
+    /// below it) [W].
+    pub pack_friction_power_w: f64,
+    /// The whole packs' friction plus the gas leakage [W]. (The fuel's CDA
+    /// penalty stays on the top rings' losses, `total_loss_power_w`, as seed 000
+    /// defines it.)
+    pub pack_total_loss_power_w: f64,
     /// Fuel the engine burns [g/h] (null for compression ignition, as are the
     /// emissions).
     pub fuel_g_per_h: Option<f64>,
@@ -580,11 +587,16 @@ pub struct EngineOut {
 
 impl EngineOut {
     /// Its figures, by name (as on the wire; `None` where not computed).
-    pub fn figures(&self) -> [(&'static str, Option<f64>); 7] {
+    pub fn figures(&self) -> [(&'static str, Option<f64>); 9] {
         [
             ("total_loss_power_w", Some(self.total_loss_power_w)),
             ("friction_power_w", Some(self.friction_power_w)),
             ("gas_leakage_power_w", Some(self.gas_leakage_power_w)),
+            ("pack_friction_power_w", Some(self.pack_friction_power_w)),
+            (
+                "pack_total_loss_power_w",
+                Some(self.pack_total_loss_power_w),
+            ),
             ("fuel_g_per_h", self.fuel_g_per_h),
             ("co_g_per_h", self.co_g_per_h),
             ("hc_g_per_h", self.hc_g_per_h),
@@ -1034,6 +1046,7 @@ fn evaluate_engine(
     };
     let loss = |s: &SummaryOut| s.total_loss_power_w.unwrap_or(s.friction_power_w);
     let leak = |s: &SummaryOut| s.gas_leakage_power_w.unwrap_or(0.0);
+    let pack = |s: &SummaryOut| s.pack_friction_power_w;
     let cycles_per_h = r.case.speed_rpm * 60.0 / (r.case.geometry.strokes.cycle_deg() / 360.0);
     let fuel_of = |rr: &Resolved| rr.case.emissions.as_ref().map(|x| x.fuel_per_cycle_kg);
     let ei = |s: &SummaryOut| (s.ei_co_g_per_kg, s.ei_hc_g_per_kg, s.ei_nox_g_per_kg);
@@ -1049,6 +1062,8 @@ fn evaluate_engine(
             total_loss_power_w: n * loss(&normal_s),
             friction_power_w: n * normal_s.friction_power_w,
             gas_leakage_power_w: n * leak(&normal_s),
+            pack_friction_power_w: n * pack(&normal_s),
+            pack_total_loss_power_w: n * (pack(&normal_s) + leak(&normal_s)),
             fuel_g_per_h: fuel_kg_h.map(|f| f * 1e3),
             co_g_per_h: per(co),
             hc_g_per_h: per(hc),
@@ -1082,6 +1097,9 @@ fn evaluate_engine(
         total_loss_power_w: total,
         friction_power_w: n_a * active_s.friction_power_w + n_d * deact_s.friction_power_w,
         gas_leakage_power_w: n_a * leak(&active_s) + n_d * leak(&deact_s),
+        pack_friction_power_w: n_a * pack(&active_s) + n_d * pack(&deact_s),
+        pack_total_loss_power_w: n_a * (pack(&active_s) + leak(&active_s))
+            + n_d * (pack(&deact_s) + leak(&deact_s)),
         fuel_g_per_h: fuel_kg_h.map(|f| f * 1e3),
         co_g_per_h: per(co),
         hc_g_per_h: per(hc),
