@@ -77,7 +77,6 @@ def point(preset, rpm):
 
 
 def main():
-    only = sys.argv[2:]  # optional: presets to run (default all)
     with open("docs/data/pack_speed_sweep.csv", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=COLUMNS)
         w.writeheader()
