@@ -344,6 +344,23 @@ async fn a_job_is_queued_runs_numbers_its_events_and_ends() {
     call(&app, "DELETE", &format!("/v1/optimisations/{id}"), "", None)
         .await
         .problem(410);
+    // A malformed Last-Event-ID is the request's fault, whatever the job's
+    // state: 400 naming the header, not 410 (nor 404 for an unknown job).
+    for job in [id.as_str(), "no-such-job"] {
+        let req = Request::builder()
+            .uri(format!("/v1/optimisations/{job}/events"))
+            .header("last-event-id", ";iuG")
+            .body(Body::empty())
+            .unwrap();
+        let resp = app.clone().oneshot(req).await.unwrap();
+        assert_eq!(resp.status(), 400, "{job}");
+        let body = axum::body::to_bytes(resp.into_body(), usize::MAX)
+            .await
+            .unwrap();
+        let p: Value = serde_json::from_slice(&body).unwrap();
+        assert_eq!(p["field"], "Last-Event-ID", "{p}");
+        assert_eq!(p["value"], ";iuG", "{p}");
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -115,11 +115,12 @@ async fn events(
     State(st): State<AppState>,
     owner: Owner,
     Path(id): Path<String>,
-    last: Result<LastEventId, ApiError>,
+    LastEventId(last): LastEventId,
 ) -> Result<Response, ApiError> {
-    // 404 or 410 before the header is read and the stream opens.
+    // The request is checked before the job is looked up: a malformed
+    // Last-Event-ID is a 400 whatever the job's state, then 404 or 410 before
+    // the stream opens.
     st.jobs.get(&id, owner.key()).await?;
-    let LastEventId(last) = last?;
     let stream = st.jobs.clone().events(id, last).await?.into_response();
     Ok(until_stopping(stream, st.stopping.clone()))
 }
