@@ -1610,7 +1610,9 @@ components:
           - number
           - 'null'
           format: double
-          description: Crankcase pressure [bar].
+          description: |-
+            Crankcase pressure [bar]; on a two-stroke, the scavenge space below the
+            piston (default: the intake pressure).
           maximum: 10
           minimum: 0.3
         cylinder_mode:
@@ -1756,7 +1758,10 @@ components:
         crankcase_pressure_bar:
           type: number
           format: double
-          description: Crankcase pressure [bar].
+          description: |-
+            Crankcase pressure [bar]; of a two-stroke crosshead engine the scavenge
+            space below the piston, whose pressure the request's intake pressure
+            sets (this field then equals the preset's intake pressure).
         liner_temperature_bottom_c:
           type: number
           format: double
@@ -2286,6 +2291,11 @@ components:
           type: number
           format: double
           description: Connecting rod length [mm].
+        scavenge_ports:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/ScavengePortsPreset'
+            description: 'The liner''s scavenge ports (`None`: a four-stroke, no ports).'
         source:
           type: string
           description: Seed and table the data come from.
@@ -2385,6 +2395,22 @@ components:
           type: number
           format: double
           description: Tangential tension [N].
+    ScavengePortsPreset:
+      type: object
+      description: |-
+        The scavenge ports of a two-stroke liner (docs/model.md §12). Their upper
+        edge is where the crown uncovers them at port opening (the cylinder
+        pressure model's, 360 deg - IVC), their lower edge where the crown is at
+        BDC (the ports fully open there, as the pressure model has them).
+      required:
+      - open_fraction
+      properties:
+        open_fraction:
+          type: number
+          format: double
+          description: |-
+            Share of the bore's circumference open between the bars of the ports
+            [-].
     SnapshotOut:
       type: object
       description: The film around the ring at one crank angle.
@@ -2594,6 +2620,7 @@ components:
       - max_film_pressure_bar
       - hot_end_gap_mm
       - blowby_mg_per_cycle
+      - port_outflow_mg_per_cycle
       - blowby_l_per_min
       - gas_leakage_power_w
       - total_loss_power_w
@@ -2655,7 +2682,8 @@ components:
           format: double
           description: |-
             Net gas mass into the crankcase per cycle [mg] (null with the uncoupled gas
-            rule, as are the other gas figures).
+            rule, as are the other gas figures): past the lowest ring, and on a
+            two-stroke liner through the scavenge ports.
         boundary_friction_share:
           type: number
           format: double
@@ -2825,6 +2853,14 @@ components:
           type: number
           format: double
           description: Largest |friction| [N].
+        port_outflow_mg_per_cycle:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: |-
+            The part of the blow-by that the second and third lands vent through the
+            scavenge ports as they pass them [mg per cycle] (null without ports).
         ring_co_g_per_h:
           type:
           - number

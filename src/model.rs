@@ -56,8 +56,8 @@ pub enum GasRule {
     /// land, groove and second-land pressures and the ring's lift, solved with the
     /// film at every step.
     Coupled {
-        /// The pack.
-        pack: crate::gas::RingPack,
+        /// The pack (boxed: it is most of the case's size).
+        pack: Box<crate::gas::RingPack>,
         /// Crankcase (or scavenge-space) pressure [Pa].
         crankcase_pressure_pa: f64,
     },

@@ -119,7 +119,9 @@ pub struct OperatingPreset {
     pub liner_temperature_bottom_c: f64,
     /// Uncoupled gas rule: below-ring pressure fraction [-].
     pub below_ring_pressure_fraction: f64,
-    /// Crankcase pressure [bar].
+    /// Crankcase pressure [bar]; of a two-stroke crosshead engine the scavenge
+    /// space below the piston, whose pressure the request's intake pressure
+    /// sets (this field then equals the preset's intake pressure).
     pub crankcase_pressure_bar: f64,
 }
 
@@ -259,6 +261,18 @@ pub struct SparkIgnitionPreset {
     pub residual_gas_fraction: f64,
 }
 
+/// The scavenge ports of a two-stroke liner (docs/model.md §12). Their upper
+/// edge is where the crown uncovers them at port opening (the cylinder
+/// pressure model's, 360 deg - IVC), their lower edge where the crown is at
+/// BDC (the ports fully open there, as the pressure model has them).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+pub struct ScavengePortsPreset {
+    /// Share of the bore's circumference open between the bars of the ports
+    /// [-].
+    pub open_fraction: f64,
+}
+
 /// The engine around one cylinder, for cylinder deactivation (CDA).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
@@ -316,6 +330,8 @@ pub struct Preset {
     pub spark_ignition: Option<SparkIgnitionPreset>,
     /// The engine's cylinders and its cylinder-deactivation mode (`None`: no CDA).
     pub cda: Option<CdaPreset>,
+    /// The liner's scavenge ports (`None`: a four-stroke, no ports).
+    pub scavenge_ports: Option<ScavengePortsPreset>,
     /// Every modelling choice the seeds do not fix.
     pub notes: &'static [&'static str],
 }
@@ -530,6 +546,7 @@ pub fn turnbull2021_si() -> Preset {
             coolant_temperature_c: 90.0,
             trapped_charge_index: 1.3,
         }),
+        scavenge_ports: None,
         notes: &[
             "Geometry, materials, lubricant and roughness parameters: seed 000 Table 1.",
             "Ring pack for the gas model (seed 000 models the top ring's crevices only and gives no pack dimensions): lands 6 / 4.5 / 3.5 mm high with hot clearances 0.30 / 0.20 / 0.30 mm, 0.4 mm deep groove backs, 40 um side clearances, a 1.5 x 3.5 mm second ring with a 0.50 mm running gap, an oil ring with a 0.80 mm running gap; typical of an 89 mm SI piston.",
@@ -637,6 +654,7 @@ pub fn diesel_95x117() -> Preset {
         default_axial_nodes: 101,
         spark_ignition: None,
         cda: None,
+        scavenge_ports: None,
         notes: &[
             "Ring pack for the gas model: seed 001 names the chambers and throttles (assumptions 4-7) and the ring temperatures and expansion (Table 2: top ring 200 C, 1.15e-5 1/K) but no dimensions; lands 12 / 6 / 5 mm high with hot clearances 0.35 / 0.20 / 0.20 mm, 60 / 50 um side clearances, a 2 x 4 mm second ring with a 0.50 mm running gap, an oil ring with a 0.40 mm running gap, piston at 250 C: typical of a 95 mm diesel piston.",
             "Bore, stroke and speed range (800-7000 rpm): Table 1; liner and ring moduli and roughness: Table 2; Vogel constants: Table 4 for SAE 20W40, SAE 10W40 fitted to Table 3 (A 0.114051 mPa s, B 1033.198 C, C 120.789 C: Table 4's 10W40 constants are 32-35 % below Table 3 at 100-160 C, its 20W40 ones agree with Table 3 to 0.01 %; Table 4's stay reachable as the oil object {vogel_a_mpa_s: 0.132, vogel_b_c: 737.81, vogel_c_c: 77.7}); density: Table 3.",
@@ -708,7 +726,7 @@ pub fn wolff_marine_2s() -> Preset {
             land_height_mm: [30.0, 25.0, 25.0],
             land_clearance_mm: [1.5, 1.2, 1.2],
             groove_back_depth_mm: [2.0, 2.0],
-            side_clearance_um: [300.0, 300.0],
+            side_clearance_um: [350.0, 350.0],
             second_ring_axial_height_mm: 16.0,
             second_ring_radial_width_mm: 18.0,
             second_ring_hot_gap_mm: 2.5,
@@ -731,12 +749,16 @@ pub fn wolff_marine_2s() -> Preset {
         default_axial_nodes: 61,
         spark_ignition: None,
         cda: None,
+        // Not in the seed: bars take 40 % of the circumference, typical of the
+        // ports of a uniflow crosshead liner.
+        scavenge_ports: Some(ScavengePortsPreset { open_fraction: 0.6 }),
         notes: &[
-            "Ring pack for the gas model: seed 002 Fig. 2 has four rings and nine volumes but gives no dimensions; here the top and second ring with their grooves and lands, and rings 3 and 4 lumped into one orifice (running gap 2.5 mm) into the scavenge space. Lands 30 / 25 / 25 mm high with hot clearances 1.5 / 1.2 / 1.2 mm, 0.3 mm side clearances, cast-iron rings (10.5e-6 1/K) at 220 C in a cast-iron liner, piston at 250 C: assumed, typical of a 580 mm crosshead piston.",
+            "Ring pack for the gas model: seed 002 Fig. 2 has four rings and nine volumes but gives no dimensions; here the top and second ring with their grooves and lands, and rings 3 and 4 lumped into one orifice (running gap 2.5 mm) into the scavenge space. Side clearance 0.35 mm for every ring: seed 002's text (\"the nominal axial clearance of each ring in piston groove equals 0,35 mm\"). Lands 30 / 25 / 25 mm high with hot clearances 1.5 / 1.2 / 1.2 mm, cast-iron rings (10.5e-6 1/K) at 220 C in a cast-iron liner, piston at 250 C: assumed, typical of a 580 mm crosshead piston.",
             "Bore, stroke, speed: Table 1. Load points (Table 2 and text): 25/50/75/100 % at 66/83/95/105 rpm, scavenge 1.36/2.14/2.99/3.85 bar, peak pressure 83/112/141/156 bar: set operating.speed_rpm, operating.intake_pressure_bar and operating.peak_pressure_bar.",
             "Crank angle: 0 = TDC (seed 002 counts from BDC; its 180 deg is our 0).",
             "Connecting rod 2900 mm, compression ratio 15 (effective, with late exhaust closure), port timing (closure 250, opening 110 deg): not in the seed; typical of long-stroke crosshead engines.",
             "Below the piston is the scavenge space: the 'crankcase' pressure of the gas rule is the scavenge pressure.",
+            "Scavenge ports (docs/model.md §12): open 60 % of the circumference (the rest bars), from where the crown is at port opening (110 deg) down to where it is at BDC; assumed. While the second or third land passes them it vents into the scavenge space: the second land's venting is what ends the top ring's lift in seed 002 (Fig. 7).",
             "Ring 16 x 18 mm, tension 700 N (elastic pressure 0.15 MPa), crown 20 um: not in the seed (Fig. 5 shows the asymmetric barrel without numbers).",
             "Oil: an SAE 50 class cylinder oil (200 mPa s at 40 C, 18 mPa s at 100 C); the seed gives no oil data.",
             "Liner temperature: linear 200 C (TDC) to 100 C (BDC) assumed.",
@@ -758,6 +780,24 @@ mod tests {
             o.vogel_c_c.unwrap(),
         );
         a * (b / (t_c + c)).exp()
+    }
+
+    #[test]
+    fn scavenge_ports_and_the_scavenge_space_belong_to_two_strokes() {
+        for p in all() {
+            let two = p.strokes == 2;
+            assert_eq!(p.scavenge_ports.is_some(), two, "{}", p.name);
+            if two {
+                assert_eq!(
+                    p.operating.crankcase_pressure_bar, p.combustion.intake_pressure_bar,
+                    "{}",
+                    p.name
+                );
+            }
+            if let Some(sp) = p.scavenge_ports {
+                assert!(sp.open_fraction > 0.0 && sp.open_fraction < 1.0);
+            }
+        }
     }
 
     #[test]

@@ -2357,6 +2357,7 @@ fn main() -> Res<()> {
     eprintln!("8. envelope");
     envelope::section_envelope(&mut md, &img)?;
     section_issue13(&mut rn, &mut md)?;
+    md.push_str(&hand_kept_section_9(&docs.join("validation.md")));
     section_diagnostics(&mut md, &rn, t0.elapsed().as_secs_f64())?;
 
     std::fs::write(docs.join("validation.md"), md)?;
@@ -2365,6 +2366,19 @@ fn main() -> Res<()> {
         t0.elapsed().as_secs_f64()
     );
     Ok(())
+}
+
+/// Section 9 (the whole ring pack) of the existing `validation.md`, kept by hand
+/// with examples/validation/pack_speed_sweep.py: from its heading to the
+/// appendix, carried over unchanged (empty if the file has none).
+fn hand_kept_section_9(path: &std::path::Path) -> String {
+    let old = std::fs::read_to_string(path).unwrap_or_default();
+    let Some(start) = old.find("\n## 9. ") else {
+        return String::new();
+    };
+    let rest = &old[start + 1..];
+    let end = rest.find("\n## Appendix").map_or(rest.len(), |e| e + 1);
+    rest[..end].to_string()
 }
 
 /// The typed request of a JSON body (an error names the field, as the service's).

@@ -113,15 +113,19 @@ pub struct StepRecord {
     pub face_gap_m: f64,
     /// Lift of the top ring off its groove's lower flank [m] (0 uncoupled).
     pub ring_lift_m: f64,
-    /// Gas flow into the crankcase at the end of the step [kg/s] (0 uncoupled).
+    /// Gas flow into the crankcase at the end of the step [kg/s] (0 uncoupled):
+    /// past the lowest ring and through the scavenge ports.
     pub blowby_kg_s: f64,
     /// Gas flow past the top ring (end gap and groove) at the end of the step,
     /// + toward the crankcase [kg/s] (0 uncoupled).
     pub top_ring_leak_kg_s: f64,
     /// Gas mass from the cylinder into the pack over the step [kg].
     pub gas_in_kg: f64,
-    /// Gas mass from the pack into the crankcase over the step [kg].
+    /// Gas mass from the pack into the crankcase over the step [kg]: past the
+    /// lowest ring, and on a two-stroke liner through the scavenge ports.
     pub gas_out_kg: f64,
+    /// The part of `gas_out_kg` through the scavenge ports [kg].
+    pub gas_ports_kg: f64,
     /// Throttling energy lost at the top ring over the step [J] (seed 000 eq 14).
     pub leakage_energy_j: f64,
     /// Film-gas coupling iterations of the step.

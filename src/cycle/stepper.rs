@@ -57,7 +57,7 @@ use crate::film::friction::FrictionPerLength;
 use crate::film::{Cavitation, FilmSolver, FilmState, StepConditions};
 use crate::gas::collapse::FaceLoad;
 use crate::gas::network::StepOutput;
-use crate::gas::pack::{TOP_FACE, TOP_GAP, TOP_LOWER_FLANK, TO_CRANKCASE};
+use crate::gas::pack::{PORTS, TOP_FACE, TOP_GAP, TOP_LOWER_FLANK, TO_CRANKCASE};
 use crate::gas::{GasState, GasStep, StepInput, Trajectory};
 use crate::lubricant::OilState;
 use crate::model::{Case, GasRule};
@@ -429,7 +429,7 @@ impl<'a> Cycle<'a> {
                 pack,
                 crankcase_pressure_pa,
             } => Some(Gas {
-                step: GasStep::new(*pack),
+                step: GasStep::new(**pack),
                 crankcase_pa: *crankcase_pressure_pa,
                 flank_eta: case.lubricant.at_temperature(pack.gas_temperature_k).eta_t,
                 end_gap_area: pack.top.hot_gap_m * pack.land_clearance_m[0],
@@ -561,7 +561,7 @@ impl<'a> Cycle<'a> {
     fn gas_start(&self, gas: &Gas) -> GasState {
         let case = self.case;
         let fresh = match &case.gas {
-            GasRule::Coupled { pack, .. } => GasStep::new(*pack),
+            GasRule::Coupled { pack, .. } => GasStep::new(**pack),
             GasRule::Uncoupled { .. } => gas.step.clone(),
         };
         let cycle_deg = case.geometry.strokes.cycle_deg();
@@ -1349,12 +1349,15 @@ fn step_record(
         above_pressure_pa: pr.above_pa,
         ring_lift_m: pass.gas_end.map_or(0.0, |g| g.lift.z_m),
         face_gap_m: pass.gas_end.map_or(0.0, |g| g.face_gap_m),
-        blowby_kg_s: gas_out.map_or(0.0, |o| o.flows_kg_s[TO_CRANKCASE]),
+        blowby_kg_s: gas_out.map_or(0.0, |o| {
+            o.flows_kg_s[TO_CRANKCASE] + PORTS.iter().map(|&k| o.flows_kg_s[k]).sum::<f64>()
+        }),
         top_ring_leak_kg_s: gas_out.map_or(0.0, |o| {
             o.flows_kg_s[TOP_GAP] + o.flows_kg_s[TOP_LOWER_FLANK] + o.flows_kg_s[TOP_FACE]
         }),
         gas_in_kg: gas_out.map_or(0.0, |o| o.mass_in_kg),
         gas_out_kg: gas_out.map_or(0.0, |o| o.mass_out_kg),
+        gas_ports_kg: gas_out.map_or(0.0, |o| o.mass_ports_kg),
         leakage_energy_j: gas_out.map_or(0.0, |o| o.leakage_energy_j),
         coupling_iterations: pass.iterations,
         coupling_residual: pass.residual,

@@ -48,8 +48,12 @@ pub struct CycleSummary {
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct GasSummary {
     /// Net gas mass into the crankcase per cycle [kg] (the blow-by; over a periodic
-    /// cycle, also the net mass that leaves the cylinder).
+    /// cycle, also the net mass that leaves the cylinder): past the lowest ring,
+    /// and on a two-stroke liner through the scavenge ports.
     pub blowby_kg_per_cycle: f64,
+    /// The part of the blow-by vented through the scavenge ports [kg per cycle]
+    /// (`None`: no ports).
+    pub port_outflow_kg_per_cycle: Option<f64>,
     /// Mean blow-by mass flow [kg/s].
     pub blowby_kg_s: f64,
     /// Cycle mean of the throttling power lost at the top ring [W] (seed 000 eq 14).
@@ -216,6 +220,11 @@ pub fn time_share(steps: &[StepRecord], grid: &CrankGrid, at: impl Fn(&StepRecor
     time / grid.period_s()
 }
 
+/// The case's ring pack has scavenge ports (a coupled two-stroke).
+fn pack_has_ports(case: &Case) -> bool {
+    matches!(&case.gas, crate::model::GasRule::Coupled { pack, .. } if pack.ports.is_some())
+}
+
 /// Cycle integrals of the periodic cycle.
 pub fn summarise(steps: &[StepRecord], grid: &CrankGrid, case: &Case) -> CycleSummary {
     let work = friction_work(steps, grid);
@@ -233,6 +242,8 @@ pub fn summarise(steps: &[StepRecord], grid: &CrankGrid, case: &Case) -> CycleSu
         let energy: f64 = steps.iter().map(|r| r.leakage_energy_j).sum();
         s.gas = Some(GasSummary {
             blowby_kg_per_cycle: blowby,
+            port_outflow_kg_per_cycle: pack_has_ports(case)
+                .then(|| steps.iter().map(|r| r.gas_ports_kg).sum()),
             blowby_kg_s: blowby / period,
             gas_leakage_power_w: energy / period,
             max_ring_lift_m: steps.iter().map(|r| r.ring_lift_m).fold(0.0, f64::max),

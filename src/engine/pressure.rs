@@ -333,6 +333,12 @@ pub struct SingleZone {
     pub peak_pressure_pa: f64,
 }
 
+/// Scavenge port opening of the two-stroke model [deg]: the ports open at
+/// `360 - IVC`, symmetric about BDC with their closure at IVC ([`SingleZone`]).
+pub fn scavenge_port_opening_deg(ivc_deg: f64) -> f64 {
+    360.0 - ivc_deg
+}
+
 /// Fired and motored traces of one [`SingleZone::generate`] call.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Cycles {

@@ -27,7 +27,7 @@
 use super::collapse;
 use super::orifice::{leakage_power, mass_flow};
 use super::pack::{
-    Node, RingPack, FROM_CYLINDER, LINKS, ORIFICES, TOP_FACE, TOP_GAP, TOP_LOWER_FLANK,
+    Node, RingPack, FROM_CYLINDER, LINKS, ORIFICES, PORTS, TOP_FACE, TOP_GAP, TOP_LOWER_FLANK,
     TOP_UPPER_FLANK, TO_CRANKCASE, VOLUMES,
 };
 use super::ring_lift::{self, gas_force, Lift, Seat, GRAVITY};
@@ -135,8 +135,11 @@ pub struct StepOutput {
     pub flows_kg_s: [f64; ORIFICES],
     /// Mass that entered from the cylinder over the step [kg] (net).
     pub mass_in_kg: f64,
-    /// Mass that left into the crankcase over the step [kg] (net).
+    /// Mass that left into the crankcase over the step [kg] (net): past the
+    /// lowest ring, and on a two-stroke liner through the scavenge ports.
     pub mass_out_kg: f64,
+    /// The part of `mass_out_kg` that left through the scavenge ports [kg] (net).
+    pub mass_ports_kg: f64,
     /// Throttling energy lost in the top ring's orifices over the step [J]
     /// (seed 000 eq 14, integrated).
     pub leakage_energy_j: f64,
@@ -163,6 +166,7 @@ impl StepOutput {
             flows_kg_s: [0.0; ORIFICES],
             mass_in_kg: 0.0,
             mass_out_kg: 0.0,
+            mass_ports_kg: 0.0,
             leakage_energy_j: 0.0,
             ring_moved: false,
             seated_margin_n_per_m: f64::INFINITY,
@@ -178,6 +182,7 @@ impl StepOutput {
         self.flows_kg_s = o.flows_kg_s;
         self.mass_in_kg += o.mass_in_kg;
         self.mass_out_kg += o.mass_out_kg;
+        self.mass_ports_kg += o.mass_ports_kg;
         self.leakage_energy_j += o.leakage_energy_j;
         self.ring_moved |= o.ring_moved;
         self.seated_margin_n_per_m = self.seated_margin_n_per_m.min(o.seated_margin_n_per_m);
@@ -418,6 +423,7 @@ impl GasStep {
             eta: input.flank_oil_viscosity_pa_s,
             p_cyl,
             p_cc: input.crankcase_pa,
+            crown_m: input.geometry.distance_from_tdc_m(crank),
             dt,
             face: input.face_load,
         };
@@ -470,7 +476,9 @@ impl GasStep {
         trajectory.record(cranks, s.p, lift.z_m, face_gap);
         out.flows_kg_s = s.flows;
         out.mass_in_kg += dt * s.flows[FROM_CYLINDER];
-        out.mass_out_kg += dt * s.flows[TO_CRANKCASE];
+        let ports: f64 = PORTS.iter().map(|&k| s.flows[k]).sum();
+        out.mass_out_kg += dt * (s.flows[TO_CRANKCASE] + ports);
+        out.mass_ports_kg += dt * ports;
         let t = pack.gas_temperature_k;
         for k in [TOP_GAP, TOP_UPPER_FLANK, TOP_LOWER_FLANK, TOP_FACE] {
             let (a, b) = LINKS[k];
@@ -704,13 +712,14 @@ impl GasStep {
     /// overshoots), pressures kept positive.
     fn solve_pressures(&self, ctx: &Context, lift: LiftAt, face_gap: f64) -> Solved {
         let orifices = match lift {
-            LiftAt::Fixed(z) => self.pack.orifices(z, face_gap),
-            LiftAt::Free { z0, .. } => self.pack.orifices(z0, face_gap),
+            LiftAt::Fixed(z) => self.pack.orifices(z, face_gap, ctx.crown_m),
+            LiftAt::Free { z0, .. } => self.pack.orifices(z0, face_gap, ctx.crown_m),
         };
         let bnd = Boundaries {
             orifices,
             lift,
             face_gap,
+            crown_m: ctx.crown_m,
             p_old: &ctx.old.p_pa,
             p_cyl: ctx.p_cyl,
             p_cc: ctx.p_cc,
@@ -784,7 +793,7 @@ impl GasStep {
         let orifices = match free {
             None => &b.orifices,
             Some(_) => {
-                free_orifices = pack.orifices(z, b.face_gap);
+                free_orifices = pack.orifices(z, b.face_gap, b.crown_m);
                 &free_orifices
             }
         };
@@ -886,6 +895,8 @@ struct Context<'a> {
     /// Cylinder and crankcase pressures at the end of the sub-step [Pa].
     p_cyl: f64,
     p_cc: f64,
+    /// The crown's distance below TDC at the end of the sub-step [m].
+    crown_m: f64,
     /// Sub-step [s].
     dt: f64,
     /// The face pressure of the collapse balance.
@@ -921,6 +932,8 @@ struct Boundaries<'a> {
     lift: LiftAt,
     /// Face gap of the collapsed ring [m].
     face_gap: f64,
+    /// The crown's distance below TDC [m] (the port areas).
+    crown_m: f64,
     p_old: &'a [f64; VOLUMES],
     p_cyl: f64,
     p_cc: f64,
@@ -1034,7 +1047,7 @@ mod tests {
         assert!(st.p_pa[4] > 1e5);
         // The choked flows are the closed form at the upstream pressure.
         let t = pack.gas_temperature_k;
-        let o = pack.orifices(0.0, 0.0);
+        let o = pack.orifices(0.0, 0.0, 0.0);
         let direct = mass_flow(o[TOP_GAP], &pack.gas, t, st.p_pa[0], st.p_pa[2]).m_dot;
         assert!((direct / f[TOP_GAP] - 1.0).abs() < 1e-12);
     }
@@ -1091,7 +1104,7 @@ mod tests {
         // pressures, the V1 pressure solving m_in(p) = m_out(p) by bisection equals
         // the network's.
         let t = pack.gas_temperature_k;
-        let o = pack.orifices(0.0, 0.0);
+        let o = pack.orifices(0.0, 0.0, 0.0);
         let g = &pack.gas;
         let net = |p: f64| {
             mass_flow(o[0], g, t, 20e5, p).m_dot

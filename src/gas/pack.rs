@@ -1,5 +1,6 @@
-//! The ring pack as the gas sees it: five control volumes joined by nine orifices
-//! (docs/model.md §12; seed 002 Fig. 2 with one ring fewer; seed 001 assumption 4).
+//! The ring pack as the gas sees it: five control volumes joined by nine orifices,
+//! and on a two-stroke liner two more into the scavenge ports (docs/model.md §12;
+//! seed 002 Fig. 2 with one ring fewer; seed 001 assumption 4).
 //!
 //! ```text
 //!  cylinder ──[0 top-land annulus]── V1 top land
@@ -9,6 +10,8 @@
 //!  V3 ──[5 second ring upper flank]── V4 second groove ──[6 lower flank]── V5
 //!  V5 ──[7 oil ring (end gap)]── crankcase
 //!  V1 ──[8 top ring face, open only while the ring is collapsed]── V3
+//!  V3 ──[9 scavenge ports over the second land]── crankcase (scavenge space)
+//!  V5 ──[10 scavenge ports over the third land]── crankcase (scavenge space)
 //! ```
 //!
 //! * Volumes [m^3]: a land is the annulus between piston and liner,
@@ -34,6 +37,19 @@
 //! * The oil ring (or, for the marine preset, the rings below the second one) is a
 //!   single orifice: its end gap times the third land's clearance; its flank paths
 //!   are not modelled.
+//! * Scavenge ports (a two-stroke liner, [`ScavengePorts`]): while a land passes
+//!   the port band, its annulus opens into the ports over the length of liner
+//!   they share, area w_p L(x_c), w_p the ports' open width summed round the
+//!   bore, L the overlap of the land's span (at the crown's distance x_c from
+//!   TDC) with the band [x_top, x_bottom]: continuous in the crank angle, zero
+//!   off the band. Behind the ports is the scavenge air, which is also the
+//!   space below the piston of a crosshead engine (the "crankcase" node). The
+//!   top land is not linked: it follows the cylinder through its annulus
+//!   (seed 001 assumption 6), whose gas exchange through the same ports is the
+//!   cylinder pressure model's. Seed 002 (Fig. 7 and its text) names the ports
+//!   as what ends the top ring's lift: the second land vents, the ring returns.
+//!   The ring film over the ports (the liner missing under the ring over w_p)
+//!   is not modelled.
 //! * All volumes' gas is at one temperature, the piston's (isothermal, seed 001
 //!   assumption 5): the gas that enters a crevice is cooled to the wall at once
 //!   (Namazian & Heywood 1982).
@@ -44,7 +60,7 @@ use std::f64::consts::PI;
 /// Number of control volumes.
 pub const VOLUMES: usize = 5;
 /// Number of orifices.
-pub const ORIFICES: usize = 9;
+pub const ORIFICES: usize = 11;
 
 /// A node of the network: the cylinder, a control volume (0..5) or the crankcase.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -69,6 +85,8 @@ pub const LINKS: [(Node, Node); ORIFICES] = [
     (Node::Volume(3), Node::Volume(4)),
     (Node::Volume(4), Node::Crankcase),
     (Node::Volume(0), Node::Volume(2)),
+    (Node::Volume(2), Node::Crankcase),
+    (Node::Volume(4), Node::Crankcase),
 ];
 
 /// Index of the top ring's end-gap orifice.
@@ -83,6 +101,34 @@ pub const TO_CRANKCASE: usize = 7;
 pub const FROM_CYLINDER: usize = 0;
 /// Index of the top ring's face orifice (open while the ring is collapsed).
 pub const TOP_FACE: usize = 8;
+/// Indices of the scavenge-port orifices of the second and the third land (open
+/// while the land passes the ports).
+pub const PORTS: [usize; 2] = [9, 10];
+
+/// The scavenge ports of a two-stroke liner, as the gas sees them (SI; module
+/// doc). Distances are the crown's from TDC: the crown uncovers the ports'
+/// upper edge at port opening.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ScavengePorts {
+    /// Upper edge of the port band below the crown's TDC position x_top [m].
+    pub top_edge_m: f64,
+    /// Lower edge x_bottom [m].
+    pub bottom_edge_m: f64,
+    /// Open width of the ports summed round the bore w_p [m]: the circumference
+    /// less the bars between the ports.
+    pub open_width_m: f64,
+}
+
+impl ScavengePorts {
+    /// Length of liner [m] that the span `[a, b]` below the crown (a land's top
+    /// and bottom, [m]) shares with the port band when the crown is `crown_m`
+    /// below TDC.
+    pub fn overlap_m(&self, span_m: (f64, f64), crown_m: f64) -> f64 {
+        let lo = (crown_m + span_m.0).max(self.top_edge_m);
+        let hi = (crown_m + span_m.1).min(self.bottom_edge_m);
+        (hi - lo).max(0.0)
+    }
+}
 
 /// The top ring in its groove, as its axial motion needs it (SI).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -128,6 +174,11 @@ pub struct RingPack {
     pub second_radial_width_m: f64,
     /// Oil ring (or lumped lower rings): hot end gap [m].
     pub oil_gap_m: f64,
+    /// Spans of the second and the third land below the crown [m]: (top,
+    /// bottom) of each, for the ports.
+    pub land_spans_m: [(f64, f64); 2],
+    /// The liner's scavenge ports (a two-stroke), or none.
+    pub ports: Option<ScavengePorts>,
     /// Discharge coefficient of every orifice [-].
     pub discharge: f64,
     /// Leakage gap of a flank in contact [m]: the effective height of the flow
@@ -210,14 +261,18 @@ impl RingPack {
         )
     }
 
-    /// The orifices at top-ring lift `lift_m` and face gap `face_gap_m` (0 unless
-    /// the ring is collapsed).
-    pub fn orifices(&self, lift_m: f64, face_gap_m: f64) -> [Orifice; ORIFICES] {
+    /// The orifices at top-ring lift `lift_m`, face gap `face_gap_m` (0 unless
+    /// the ring is collapsed) and the crown `crown_m` below TDC (for the ports).
+    pub fn orifices(&self, lift_m: f64, face_gap_m: f64, crown_m: f64) -> [Orifice; ORIFICES] {
         let d = self.bore_m;
         let [c1, c2, c3] = self.land_clearance_m;
         let (up, low) = self.top_flank_gaps(lift_m);
         let flank_top = self.top_flank_length_m();
         let flank_second = PI * (d - self.second_radial_width_m);
+        let port = |span: (f64, f64)| {
+            self.ports
+                .map_or(0.0, |p| p.open_width_m * p.overlap_m(span, crown_m))
+        };
         let areas = [
             PI * d * c1,
             self.top.hot_gap_m * c1,
@@ -228,6 +283,8 @@ impl RingPack {
             flank_second * self.seated_gap_m,
             self.oil_gap_m * c3,
             PI * d * face_gap_m + self.top.face_leak_area_m2,
+            port(self.land_spans_m[0]),
+            port(self.land_spans_m[1]),
         ];
         areas.map(|a| Orifice {
             area_m2: a,
@@ -273,6 +330,15 @@ impl RingPack {
         positive("seated flank gap", self.seated_gap_m)?;
         positive("flank contact gap", self.flank_contact_gap_m)?;
         positive("gas temperature", self.gas_temperature_k)?;
+        if let Some(p) = self.ports {
+            positive("scavenge port open width", p.open_width_m)?;
+            if !(p.top_edge_m.is_finite() && p.bottom_edge_m > p.top_edge_m) {
+                return Err(format!(
+                    "the scavenge ports' lower edge ({} m) must be below their upper edge ({} m)",
+                    p.bottom_edge_m, p.top_edge_m
+                ));
+            }
+        }
         if self.seated_gap_m >= self.top.side_clearance_m
             || 2.0 * self.flank_contact_gap_m >= self.top.side_clearance_m
         {
@@ -309,6 +375,8 @@ pub(crate) mod tests {
             second_side_clearance_m: 40e-6,
             second_radial_width_m: 3.5e-3,
             oil_gap_m: 0.35e-3,
+            land_spans_m: [(5.2e-3, 8.7e-3), (9.9e-3, 12.9e-3)],
+            ports: None,
             discharge: 0.7,
             seated_gap_m: 0.05e-6,
             flank_contact_gap_m: 1e-6,
@@ -325,10 +393,46 @@ pub(crate) mod tests {
         assert_eq!(p.top_squeeze_gaps(0.0), (40e-6, 1e-6));
         let (u, l) = p.top_flank_gaps(15e-6);
         assert!((u - 25e-6).abs() < 1e-18 && (l - 15e-6).abs() < 1e-18);
-        let o = p.orifices(0.0, 0.0);
+        let o = p.orifices(0.0, 0.0, 0.0);
         assert!(o[..TOP_FACE].iter().all(|o| o.area_m2 > 0.0));
         assert_eq!(o[TOP_FACE].area_m2, 0.0);
+        assert!(PORTS.iter().all(|&k| o[k].area_m2 == 0.0));
         assert!((o[TOP_GAP].area_m2 - 0.11e-3 * 0.3e-3).abs() < 1e-18);
         assert!(p.validate().is_ok());
+    }
+
+    #[test]
+    fn a_land_opens_into_the_ports_by_the_liner_it_shares_with_them() {
+        let mut p = test_pack();
+        let ports = ScavengePorts {
+            top_edge_m: 60e-3,
+            bottom_edge_m: 80e-3,
+            open_width_m: 0.15,
+        };
+        p.ports = Some(ports);
+        let (a, b) = p.land_spans_m[0];
+        // Above the band, entering it, inside it, leaving it, below it.
+        for (crown, overlap) in [
+            (50e-3, 0.0),
+            (60e-3 - b - 1e-3, 0.0),
+            (60e-3 - b + 1e-3, 1e-3),
+            (70e-3, b - a),
+            (80e-3 - a - 0.5e-3, 0.5e-3),
+            (80e-3, 0.0),
+        ] {
+            assert!((ports.overlap_m((a, b), crown) - overlap).abs() < 1e-15);
+            let o = p.orifices(0.0, 0.0, crown);
+            assert!((o[PORTS[0]].area_m2 - 0.15 * overlap).abs() < 1e-15);
+        }
+        // Continuous across an edge: a crown 1 nm on either side of it.
+        let edge = 60e-3 - b;
+        let d = ports.overlap_m((a, b), edge + 1e-9) - ports.overlap_m((a, b), edge - 1e-9);
+        assert!(d.abs() <= 1.000001e-9);
+        assert!(p.validate().is_ok());
+        p.ports = Some(ScavengePorts {
+            bottom_edge_m: 50e-3,
+            ..ports
+        });
+        assert!(p.validate().is_err());
     }
 }

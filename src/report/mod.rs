@@ -111,8 +111,12 @@ summary! {
     /// less its thermal closure).
     hot_end_gap_mm: f64 => HotEndGapMm,
     /// Net gas mass into the crankcase per cycle [mg] (null with the uncoupled gas
-    /// rule, as are the other gas figures).
+    /// rule, as are the other gas figures): past the lowest ring, and on a
+    /// two-stroke liner through the scavenge ports.
     blowby_mg_per_cycle: Option<f64> => BlowbyMgPerCycle,
+    /// The part of the blow-by that the second and third lands vent through the
+    /// scavenge ports as they pass them [mg per cycle] (null without ports).
+    port_outflow_mg_per_cycle: Option<f64> => PortOutflowMgPerCycle,
     /// Blow-by of this cylinder as a volume flow of gas at 101.325 kPa and 20 C
     /// [L/min].
     blowby_l_per_min: Option<f64> => BlowbyLPerMin,
@@ -682,6 +686,10 @@ pub fn response(r: &Resolved, out: &CycleResult) -> EvalResponse {
             max_film_pressure_bar: s.max_film_pressure_pa * 1e-5,
             hot_end_gap_mm: r.case.ring.end_gap_m * 1e3,
             blowby_mg_per_cycle: s.gas.map(|g| g.blowby_kg_per_cycle * 1e6),
+            port_outflow_mg_per_cycle: s
+                .gas
+                .and_then(|g| g.port_outflow_kg_per_cycle)
+                .map(|m| m * 1e6),
             blowby_l_per_min: s.gas.map(|g| {
                 let cycles_per_min =
                     r.case.speed_rpm / (r.case.geometry.strokes.cycle_deg() / 360.0);

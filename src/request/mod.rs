@@ -218,7 +218,8 @@ pub struct OperatingInput {
     /// Uncoupled gas rule: fraction of the cylinder pressure's excess over the
     /// crankcase that acts below the ring [-].
     pub below_ring_pressure_fraction: Option<f64>,
-    /// Crankcase pressure [bar].
+    /// Crankcase pressure [bar]; on a two-stroke, the scavenge space below the
+    /// piston (default: the intake pressure).
     pub crankcase_pressure_bar: Option<f64>,
     /// A below-ring pressure trace instead of the fraction.
     pub below_ring_pressure_trace: Option<TraceInput>,
@@ -570,7 +571,7 @@ fn resolve_with(req: &EvalRequest, build_table: bool) -> Result<Resolved, InputE
     let crankcase_pressure_pa = below.crankcase_bar * 1e5;
     let gas = match sv.gas_model.unwrap_or(GasModelInput::Coupled) {
         GasModelInput::Coupled => GasRule::Coupled {
-            pack,
+            pack: Box::new(pack),
             crankcase_pressure_pa,
         },
         GasModelInput::Uncoupled => GasRule::Uncoupled {

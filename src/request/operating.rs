@@ -195,10 +195,17 @@ pub(super) fn below_ring(
     cycle_deg: f64,
 ) -> Result<BelowRing, InputError> {
     let p = &preset.operating;
-    let crankcase_bar = range::CRANKCASE_PRESSURE_BAR.check(
-        op.crankcase_pressure_bar
-            .unwrap_or(p.crankcase_pressure_bar),
-    )?;
+    // Below the piston of a two-stroke crosshead engine is the scavenge space:
+    // its pressure follows the scavenge (intake) pressure of the operating point
+    // unless it is given.
+    let default_bar = if preset.strokes == 2 {
+        op.intake_pressure_bar
+            .unwrap_or(preset.combustion.intake_pressure_bar)
+    } else {
+        p.crankcase_pressure_bar
+    };
+    let crankcase_bar =
+        range::CRANKCASE_PRESSURE_BAR.check(op.crankcase_pressure_bar.unwrap_or(default_bar))?;
     let fraction = range::BELOW_RING_PRESSURE_FRACTION.check(
         op.below_ring_pressure_fraction
             .unwrap_or(p.below_ring_pressure_fraction),

@@ -10,7 +10,7 @@ use super::{range, OperatingInput, GAS_CONSTANT, GAS_GAMMA};
 use crate::cycle::evaporation::{Evaporation, Volatility};
 use crate::engine::{Geometry, LinerTemperature, PressureTrace};
 use crate::gas::pack::Node;
-use crate::gas::pack::{groove_volume_m3, land_volume_m3};
+use crate::gas::pack::{groove_volume_m3, land_volume_m3, ScavengePorts};
 use crate::gas::{Gas, RingPack, TopRingGroove};
 use crate::lubricant::Lubricant;
 use crate::model::TrappedCharge;
@@ -75,7 +75,7 @@ pub(super) fn resolve_pack(
     }
     let mut ring = design.ring;
     ring.end_gap_m = hot_gap_m;
-    let pack = ring_pack(preset, design, &ring, geometry.bore_m, piston_t_c);
+    let pack = ring_pack(preset, design, &ring, geometry, piston_t_c);
     pack.validate()
         .map_err(|m| InputError::other("preset", Some(preset.name.to_string()), "", m))?;
     let lands = pack_lands(preset, design, geometry.bore_m);
@@ -177,9 +177,10 @@ fn ring_pack(
     preset: &Preset,
     design: &Design,
     ring: &RingElastic,
-    bore: f64,
+    geometry: &Geometry,
     piston_t_c: f64,
 ) -> RingPack {
+    let bore = geometry.bore_m;
     let pk = preset.pack;
     let a1 = preset.ring_radial_thickness_mm * 1e-3;
     let b1 = ring.axial_height_m;
@@ -214,6 +215,17 @@ fn ring_pack(
         second_side_clearance_m: s2,
         second_radial_width_m: a2,
         oil_gap_m: design.resolved.oil_ring_hot_gap_mm * 1e-3,
+        land_spans_m: [
+            (h[0] + b1, h[0] + b1 + h[1]),
+            (h[0] + b1 + h[1] + b2, h[0] + b1 + h[1] + b2 + h[2]),
+        ],
+        ports: preset.scavenge_ports.map(|sp| ScavengePorts {
+            top_edge_m: geometry.distance_from_tdc_m(
+                crate::engine::pressure::scavenge_port_opening_deg(preset.combustion.ivc_deg),
+            ),
+            bottom_edge_m: geometry.stroke_m(),
+            open_width_m: sp.open_fraction * PI * bore,
+        }),
         discharge: pk.discharge_coefficient,
         seated_gap_m: pk.seated_flank_gap_um * 1e-6,
         flank_contact_gap_m: pk.flank_contact_gap_um * 1e-6,
