@@ -214,7 +214,7 @@ paths:
                           format: date-time
     post:
       summary: Queue an optimisation (the request of `ringpack optimise`); it survives restarts.
-      description: 'As in an evaluation, what depends on other fields is checked by the service (422): constraint fields and the objective that name numeric summary fields, bounds inside the design ranges, min below max, `operating` or `operating_points` (1 to 20, each weight positive) not both, `pareto` (2 to 50 points) with `sqp` or `nsga2` only, `max_evaluations` 10 to 100000.'
+      description: 'As in an evaluation, what depends on other fields is checked by the service (422): constraint fields and the objective that name numeric summary fields, bounds inside the design ranges, min below max, `operating` or `operating_points` (1 to 20, each weight positive) not both, `pareto` (2 to 50 points) with `sqp` or `nsga2` only, `max_evaluations` 10 to 100000 and at least what the method''s first step takes (1 + 2n evaluations for an SQP run in n variables, that for each point and end of an SQP front, 40 for NSGA-II).'
       operationId: submitOptimisation
       requestBody:
         content:
@@ -1799,7 +1799,11 @@ components:
           type:
           - integer
           - 'null'
-          description: Evaluation budget (default 400; 10 to 100000).
+          description: |-
+            Evaluation budget (default 400; 10 to 100000, and at least what the
+            method's first step takes: 1 + 2n for an SQP run in n variables, that
+            per point and end of an SQP front, 40 for NSGA-II). No method evaluates
+            beyond it; a run it stops says so in its status.
           maximum: 100000
           minimum: 10
         method:

@@ -494,7 +494,9 @@ const OPTIMISATION_CHECKS: &str = "As in an evaluation, what depends on other fi
     checked by the service (422): constraint fields and the objective that name numeric \
     summary fields, bounds inside the design ranges, min below max, `operating` or \
     `operating_points` (1 to 20, each weight positive) not both, `pareto` (2 to 50 points) \
-    with `sqp` or `nsga2` only, `max_evaluations` 10 to 100000.";
+    with `sqp` or `nsga2` only, `max_evaluations` 10 to 100000 and at least what the \
+    method's first step takes (1 + 2n evaluations for an SQP run in n variables, that for \
+    each point and end of an SQP front, 40 for NSGA-II).";
 
 fn evaluate_batch() -> OperationBuilder {
     let requests = array_of(component("EvalRequest"))

@@ -29,7 +29,7 @@
 //! after its iteration ([`Guarded`]). An inner run none of whose points
 //! evaluates stops the outer method with a reason that says so.
 
-use crate::nlp::{project, Nlp, Values};
+use crate::nlp::{project, Nlp, Values, BUDGET_SPENT};
 use crate::sqp::Outcome;
 use crate::sqp::SqpState;
 use argmin::core::{
@@ -105,9 +105,6 @@ impl Default for AugLagSettings {
 
 /// The best point seen: (violation key, f, x, values).
 type Best = (f64, f64, Vec<f64>, Values);
-
-/// Why the run stops when the evaluation budget is spent.
-const BUDGET_SPENT: &str = "the evaluation budget is spent";
 
 /// The starting simplex of Nelder-Mead around x: x, and for each variable x
 /// moved along it by `step` times its range (or max(1, |x_i|) where unbounded),
@@ -493,7 +490,11 @@ impl<O: Nlp> Solver<O, SqpState> for AugLag {
                 Ok(next) => next,
                 Err(why) => return Ok(Err(why)),
             };
-            evaluations.fetch_add(1, Ordering::SeqCst);
+            // Its values again, within the budget like every other evaluation
+            // (the refused one counted, never made).
+            if evaluations.fetch_add(1, Ordering::SeqCst) >= settings.max_evaluations {
+                return Ok(Err(Halt::Budget));
+            }
             // The inner run's best point fails only where none of its points
             // evaluated (each failed one costs more than any that evaluated).
             Ok(match p.evaluate(&next) {

@@ -61,8 +61,17 @@ pub fn step(x: f64, settings: &FdSettings) -> f64 {
     }
 }
 
+/// Evaluations one set of derivatives costs in `n` variables: n forward, 2n
+/// central (a side at a bound is the base point, counted all the same).
+pub fn cost(n: usize, settings: &FdSettings) -> usize {
+    match settings.scheme {
+        Scheme::Forward => n,
+        Scheme::Central => 2 * n,
+    }
+}
+
 /// Derivatives of `problem` at `x` whose values are `at_x`, and the number of
-/// evaluations spent.
+/// evaluations spent ([`cost`]).
 pub fn derivatives<P: Nlp + ?Sized>(
     problem: &P,
     x: &[f64],
@@ -159,11 +168,7 @@ pub fn derivatives<P: Nlp + ?Sized>(
             .map(|r| (0..n).map(|i| cols[i][1 + mi + r]).collect())
             .collect(),
     };
-    let evals = match settings.scheme {
-        Scheme::Forward => n,
-        Scheme::Central => 2 * n,
-    };
-    Ok((d, evals))
+    Ok((d, cost(n, settings)))
 }
 
 #[cfg(test)]

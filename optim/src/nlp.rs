@@ -6,6 +6,10 @@
 //! x in R^n. Bounds may be infinite. An evaluation returns f, c and h together (for
 //! the ring, one run of the solver gives every figure at once).
 
+/// Why a run stops when its evaluation budget is spent (every method's status
+/// then).
+pub const BUDGET_SPENT: &str = "the evaluation budget is spent";
+
 /// The values of one evaluation.
 #[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct Values {

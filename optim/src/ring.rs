@@ -77,7 +77,43 @@ pub fn sqp_settings(max_evaluations: usize) -> SqpSettings {
 /// field.
 pub fn check(req: &OptimisationRequest) -> Result<(RingProblem, Vec<f64>), InputError> {
     req.validate()?;
+    check_budget(req)?;
     build(req)
+}
+
+/// The least budget in which the request's method can finish one step, so that
+/// no method is started where it would have to exceed `max_evaluations`: an SQP
+/// run takes its start and the start's derivatives (1 + 2n evaluations, central
+/// differences) and a front one such run per point and end; NSGA-II its first
+/// population and one generation; the derivative-free methods their first
+/// point.
+fn least_budget(req: &OptimisationRequest) -> usize {
+    let n = req.variables.len();
+    let sqp_run = 1 + crate::fd::cost(n, &sqp_settings(0).fd);
+    match (req.method(), &req.pareto) {
+        (Method::Sqp, None) => sqp_run,
+        (Method::Sqp, Some(p)) => (p.points + 1) * sqp_run,
+        (Method::Nsga2, _) => front::nsga2_least_budget(),
+        (Method::NelderMead | Method::ParticleSwarm, _) => 1,
+    }
+}
+
+/// `max_evaluations` at least [`least_budget`].
+fn check_budget(req: &OptimisationRequest) -> Result<(), InputError> {
+    let (budget, least) = (req.budget(), least_budget(req));
+    if budget >= least {
+        return Ok(());
+    }
+    Err(InputError {
+        field: "max_evaluations".into(),
+        value: Some(budget.to_string()),
+        allowed: format!(">= {least} for this method and these variables"),
+        message: format!(
+            "max_evaluations = {budget}: this method needs at least {least} evaluations \
+             with {} variables before its first step",
+            req.variables.len()
+        ),
+    })
 }
 
 /// Run the optimisation of `req`; `observer` sees every SQP iteration.

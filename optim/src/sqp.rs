@@ -28,12 +28,14 @@
 //! `feasibility_tolerance`; stopped (not converged) when the QP fails even with
 //! B reset, when the line search cannot decrease the merit, when the elastic
 //! subproblem has not reduced the violation by 1 % `INFEASIBLE_STREAK` times in
-//! a row (the constraints look infeasible), when a feasible step vanishes, or at
-//! the iteration limit. Every result reports both figures, the evaluations and
-//! the iterations.
+//! a row (the constraints look infeasible), when a feasible step vanishes, when
+//! the evaluation budget would not hold the next trial point and its
+//! derivatives (`max_evaluations`: no evaluation beyond it; the best feasible
+//! iterate returned where the last is not feasible), or at the iteration limit.
+//! Every result reports both figures, the evaluations and the iterations.
 
 use crate::fd::{self, Derivatives, FdSettings};
-use crate::nlp::{project, Nlp, Values};
+use crate::nlp::{project, Nlp, Values, BUDGET_SPENT};
 use crate::qp;
 use argmin::core::{
     Error, IterState, Problem, Solver, State, TerminationReason, TerminationStatus, KV,
@@ -64,8 +66,9 @@ pub struct SqpSettings {
     pub min_step: f64,
     /// Smallest penalty of the elastic subproblem.
     pub elastic_penalty: f64,
-    /// Evaluation budget: no iteration starts once it is spent (the last may
-    /// exceed it by its own evaluations).
+    /// Evaluation budget: no evaluation beyond it. A trial point is evaluated
+    /// only where the budget also holds its derivatives; where it does not, the
+    /// run stops at its last iterate ([`BUDGET_SPENT`]).
     pub max_evaluations: Option<usize>,
 }
 
@@ -123,6 +126,11 @@ pub struct Sqp {
     converged: bool,
     /// One entry per iterate, the start included.
     pub history: Vec<HistoryEntry>,
+    /// The feasible iterate (to the accepted violation, [`Outcome::feasible`])
+    /// of least objective so far: what a run the budget stops returns where its
+    /// last iterate is not feasible.
+    #[serde(default)]
+    best_feasible: Option<(Vec<f64>, Values, f64)>,
 }
 
 /// The run's course at one iterate.
@@ -156,6 +164,7 @@ impl Sqp {
             stop: None,
             converged: false,
             history: Vec::new(),
+            best_feasible: None,
         }
     }
 
@@ -412,13 +421,6 @@ impl Merit {
 /// A point the line search accepted: x, its values and the step length alpha.
 type Accepted = (Vec<f64>, Values, f64);
 
-/// The values at a trial point, `None` where the evaluation fails or is not
-/// finite (the line search then steps back); counted in `evals`.
-fn evaluate<O: Nlp>(p: &O, x: &[f64], evals: &mut usize) -> Option<Values> {
-    *evals += 1;
-    p.evaluate(x).ok().filter(|v| v.is_finite())
-}
-
 /// Phase 2, the line search along the QP step d on the L1 merit function.
 struct LineSearch<'a, O> {
     p: &'a O,
@@ -428,15 +430,34 @@ struct LineSearch<'a, O> {
     d: &'a [f64],
     merit: Merit,
     settings: &'a SqpSettings,
+    /// Evaluations the iteration may spend (`None`: no budget).
+    left: Option<usize>,
+    /// What the derivatives at an accepted point cost.
+    fd_cost: usize,
+    /// A trial point was refused for the budget.
+    spent: std::cell::Cell<bool>,
 }
 
 impl<O: Nlp> LineSearch<'_, O> {
+    /// The values at a trial point, `None` where the evaluation fails or is not
+    /// finite (the line search then steps back), or where the budget would not
+    /// hold the point and its derivatives (then not evaluated, and `spent`);
+    /// counted in `evals`.
+    fn point(&self, x: &[f64], evals: &mut usize) -> Option<Values> {
+        if self.left.is_some_and(|l| *evals + 1 + self.fd_cost > l) {
+            self.spent.set(true);
+            return None;
+        }
+        *evals += 1;
+        self.p.evaluate(x).ok().filter(|v| v.is_finite())
+    }
+
     /// The full step, then its second-order correction, then backtracking
     /// (alpha = 1/2, 1/4, ... down to `min_step`): the first point the merit
     /// function accepts, counting the evaluations in `evals`.
     fn run(&self, evals: &mut usize) -> Option<Accepted> {
         let x1 = self.local.at(self.d, 1.0);
-        if let Some(v1) = evaluate(self.p, &x1, evals) {
+        if let Some(v1) = self.point(&x1, evals) {
             if self.merit.accepts(&v1, 1.0, self.settings.armijo) {
                 return Some((x1, v1, 1.0));
             }
@@ -468,7 +489,7 @@ impl<O: Nlp> LineSearch<'_, O> {
             .collect();
         let soc = self.local.solve(self.hessian, &ci, &he).ok()?;
         let xs = self.local.at(&soc.d, 1.0);
-        let vs = evaluate(self.p, &xs, evals)?;
+        let vs = self.point(&xs, evals)?;
         self.merit
             .accepts(&vs, 1.0, self.settings.armijo)
             .then_some((xs, vs, 1.0))
@@ -477,9 +498,9 @@ impl<O: Nlp> LineSearch<'_, O> {
     /// Armijo backtracking from alpha = 1/2, halving down to `min_step`.
     fn backtrack(&self, evals: &mut usize) -> Option<Accepted> {
         let mut alpha = 0.5;
-        while alpha >= self.settings.min_step {
+        while alpha >= self.settings.min_step && !self.spent.get() {
             let xa = self.local.at(self.d, alpha);
-            if let Some(va) = evaluate(self.p, &xa, evals) {
+            if let Some(va) = self.point(&xa, evals) {
                 if self.merit.accepts(&va, alpha, self.settings.armijo) {
                     return Some((xa, va, alpha));
                 }
@@ -505,18 +526,22 @@ struct Trial {
     failure: Option<String>,
     /// B was reset to the identity.
     reset: bool,
+    /// The line search stopped because the budget would not hold another
+    /// point with its derivatives.
+    budget_spent: bool,
 }
 
 /// Phases 1 and 2 of one iteration from `it` with the Hessian `hessian` and the
 /// merit penalty `penalty`: the QP step, the penalty raised to 1.5 times the
 /// largest new multiplier where it is below (N&W eq. 18.36), the line search,
-/// and the derivatives at the point it accepts.
+/// and the derivatives at the point it accepts; within `left` evaluations.
 fn trial<O: Nlp>(
     p: &O,
     it: &Iterate,
     hessian: &[f64],
     mut penalty: f64,
     settings: &SqpSettings,
+    left: Option<usize>,
 ) -> Result<Trial, Error> {
     let bounds = p.bounds();
     let local = Local::new(it, bounds, settings, penalty);
@@ -530,6 +555,7 @@ fn trial<O: Nlp>(
                 elastic: false,
                 failure: Some(why),
                 reset: true,
+                budget_spent: false,
             })
         }
     };
@@ -549,6 +575,9 @@ fn trial<O: Nlp>(
         d: &step.d,
         merit: Merit::new(it, &step.d, penalty),
         settings,
+        left,
+        fd_cost: fd::cost(it.x.len(), &settings.fd),
+        spent: std::cell::Cell::new(false),
     };
     let mut evals = 0usize;
     let accepted = search.run(&mut evals);
@@ -569,6 +598,7 @@ fn trial<O: Nlp>(
         elastic: step.elastic,
         failure: None,
         reset,
+        budget_spent: search.spent.get(),
     })
 }
 
@@ -625,6 +655,15 @@ impl<O: Nlp> Solver<O, SqpState> for Sqp {
             .take_param()
             .ok_or_else(|| err("SQP: no starting point"))?;
         let settings = self.settings;
+        if let Some(budget) = settings.max_evaluations {
+            let need = 1 + fd::cost(x0.len(), &settings.fd);
+            if budget < need {
+                return Err(err(format!(
+                    "max_evaluations = {budget} cannot hold the start and its derivatives \
+                     ({need} evaluations)"
+                )));
+            }
+        }
         let (it, evals) = problem.problem("sqp_init", |p| {
             let (lower, upper) = p.bounds();
             if x0.len() != p.dim() {
@@ -669,8 +708,11 @@ impl<O: Nlp> Solver<O, SqpState> for Sqp {
             .ok_or_else(|| err("SQP: not initialised"))?;
         let (settings, penalty) = (self.settings, self.penalty);
         let hessian = &self.hessian;
+        let left = settings
+            .max_evaluations
+            .map(|b| b.saturating_sub(self.evaluations));
         let trial = problem.problem("sqp_iteration", |p| {
-            trial(p, &it, hessian, penalty, &settings)
+            trial(p, &it, hessian, penalty, &settings, left)
         })?;
         self.evaluations += trial.evaluations;
         self.penalty = trial.penalty;
@@ -681,9 +723,13 @@ impl<O: Nlp> Solver<O, SqpState> for Sqp {
             self.hessian = identity(it.x.len());
         }
         let Some((new, alpha)) = trial.next else {
-            self.stop = Some(trial.failure.unwrap_or_else(|| {
-                "the line search found no decrease of the merit function".into()
-            }));
+            self.stop = Some(if trial.budget_spent {
+                BUDGET_SPENT.to_string()
+            } else {
+                trial.failure.unwrap_or_else(|| {
+                    "the line search found no decrease of the merit function".into()
+                })
+            });
             return Ok((state, None));
         };
         let s: Vec<f64> = new.x.iter().zip(&it.x).map(|(a, b)| a - b).collect();
@@ -717,6 +763,14 @@ impl<O: Nlp> Solver<O, SqpState> for Sqp {
 
 impl Sqp {
     fn record(&mut self, iteration: u64, it: &Iterate) {
+        if it.max_violation <= accepted_violation(&self.settings)
+            && self
+                .best_feasible
+                .as_ref()
+                .is_none_or(|(_, v, _)| it.values.f < v.f)
+        {
+            self.best_feasible = Some((it.x.clone(), it.values.clone(), it.max_violation));
+        }
         self.history.push(HistoryEntry {
             iteration,
             evaluations: self.evaluations,
@@ -850,20 +904,39 @@ pub fn minimise_observed<O: Nlp>(
         .iterate
         .as_ref()
         .ok_or_else(|| err("SQP: no iterate"))?;
-    Ok(Outcome {
+    let termination = state
+        .get_termination_reason()
+        .map_or_else(|| "running".to_string(), |r| r.text().to_string());
+    let mut out = Outcome {
         x: it.x.clone(),
         values: it.values.clone(),
         converged: solver.converged(),
         max_violation: it.max_violation,
-        feasible: it.max_violation <= settings.feasibility_tolerance.max(1e-6),
+        feasible: it.max_violation <= accepted_violation(&settings),
         kkt_residual: Some(it.kkt_residual),
         evaluations: solver.evaluations,
         iterations: state.get_iter(),
-        termination: state
-            .get_termination_reason()
-            .map_or_else(|| "running".to_string(), |r| r.text().to_string()),
+        termination,
         history: solver.history.clone(),
-    })
+    };
+    // Stopped by the budget at a point that is not feasible: the best feasible
+    // iterate instead (its KKT residual is not the last one's: none reported).
+    if out.termination == BUDGET_SPENT && !out.feasible {
+        if let Some((x, values, viol)) = &solver.best_feasible {
+            out.x = x.clone();
+            out.values = values.clone();
+            out.max_violation = *viol;
+            out.feasible = true;
+            out.kkt_residual = None;
+        }
+    }
+    Ok(out)
+}
+
+/// The largest violation at which a point is called feasible: the
+/// feasibility tolerance, but not below 1e-6.
+fn accepted_violation(settings: &SqpSettings) -> f64 {
+    settings.feasibility_tolerance.max(1e-6)
 }
 
 /// An observer behind a box (argmin takes observers by value).

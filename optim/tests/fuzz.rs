@@ -147,6 +147,8 @@ fn assert_sound(req: &OptimisationRequest) {
     match optimise(req, |_, _| {}) {
         Ok(r) => {
             assert!(r.failed_evaluations <= r.evaluations, "{r:?}");
+            // The budget holds, whatever the method.
+            assert!(r.evaluations <= req.budget(), "{r:?}");
             // The figures the run used are finite at every design it reports.
             let mut used: Vec<SummaryField> = req.constraints.iter().map(|c| c.field).collect();
             match &req.pareto {
@@ -209,8 +211,13 @@ proptest! {
     ) {
         match check(&req) {
             Ok(_) => assert_sound(&req),
-            // Only a bound can be refused here, naming itself.
-            Err(e) => prop_assert!(e.field.starts_with("variables."), "{e:?}"),
+            // Only a bound can be refused here, naming itself, or a budget below
+            // the method's first step (a front's several runs, NSGA-II's
+            // populations).
+            Err(e) => prop_assert!(
+                e.field.starts_with("variables.") || e.field == "max_evaluations",
+                "{e:?}"
+            ),
         }
     }
 }

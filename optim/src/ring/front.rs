@@ -46,7 +46,9 @@ pub(super) fn epsilon_front(
     budget: usize,
     runs: &SqpRuns,
 ) -> Result<OptimisationResult, InputError> {
-    let per = (budget / (p.points + 1)).max(10);
+    // Each run within its share; the request's check (`least_budget`) makes
+    // the share hold a run's start.
+    let per = budget / (p.points + 1);
     let [a, b] = p.objectives;
     let mut history = Vec::new();
     let mut iterations = 0;
@@ -154,6 +156,12 @@ impl heuropt::core::problem::Problem for TwoObjectives<'_> {
 /// Individuals of NSGA-II's population.
 const POPULATION: usize = 20;
 
+/// The least budget of an NSGA-II front: the first population and one
+/// generation.
+pub(super) fn nsga2_least_budget() -> usize {
+    2 * POPULATION
+}
+
 /// A front by NSGA-II: a population of [`POPULATION`] over the budget, seeded.
 pub(super) fn nsga2_front(
     problem: &RingProblem,
@@ -163,6 +171,8 @@ pub(super) fn nsga2_front(
 ) -> OptimisationResult {
     use heuropt::prelude::*;
     let n = problem.dim();
+    // The first population, then a population per generation: within the
+    // budget (at least two, `nsga2_least_budget`).
     let generations = (budget / POPULATION).saturating_sub(1).max(1);
     let box01 = vec![(0.0f64, 1.0f64); n];
     let mut opt = Nsga2::new(

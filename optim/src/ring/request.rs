@@ -263,7 +263,10 @@ pub struct OptimisationRequest {
     pub pareto: Option<ParetoRequest>,
     /// `sqp` (default).
     pub method: Option<Method>,
-    /// Evaluation budget (default 400; 10 to 100000).
+    /// Evaluation budget (default 400; 10 to 100000, and at least what the
+    /// method's first step takes: 1 + 2n for an SQP run in n variables, that
+    /// per point and end of an SQP front, 40 for NSGA-II). No method evaluates
+    /// beyond it; a run it stops says so in its status.
     pub max_evaluations: Option<usize>,
     /// Seed of the stochastic methods (the SQP does not use it).
     pub seed: Option<u64>,

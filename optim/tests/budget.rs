@@ -1,0 +1,158 @@
+//! The evaluation budget holds for every method (issue 17): no evaluation beyond
+//! `max_evaluations`, and a run the budget stops says so and returns its best
+//! point.
+
+use ringpack_optim::auglag::{minimise as auglag, AugLagSettings, Inner};
+use ringpack_optim::hs::{problems, Hs};
+use ringpack_optim::nlp::{Nlp, Values, BUDGET_SPENT};
+use ringpack_optim::ring::{optimise, OptimisationRequest, Status};
+use ringpack_optim::sqp::{minimise as sqp, SqpSettings};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// A test problem that counts the points it evaluates.
+struct Counted {
+    problem: Hs,
+    evaluations: AtomicUsize,
+}
+
+impl Nlp for Counted {
+    fn dim(&self) -> usize {
+        self.problem.dim()
+    }
+    fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        self.problem.bounds()
+    }
+    fn n_ineq(&self) -> usize {
+        self.problem.n_ineq()
+    }
+    fn n_eq(&self) -> usize {
+        self.problem.n_eq()
+    }
+    fn evaluate(&self, x: &[f64]) -> Result<Values, String> {
+        self.evaluations.fetch_add(1, Ordering::SeqCst);
+        self.problem.evaluate(x)
+    }
+}
+
+fn counted(number: u32) -> Counted {
+    Counted {
+        problem: problems().into_iter().find(|p| p.number == number).unwrap(),
+        evaluations: AtomicUsize::new(0),
+    }
+}
+
+#[test]
+fn the_sqp_never_evaluates_beyond_its_budget() {
+    // HS71 (4 variables, forward differences: 4 evaluations per derivative set
+    // and the point) converges in `needed` evaluations; every budget below that
+    // stops it at or under the budget, at an evaluated iterate.
+    let full = counted(71);
+    let free = sqp(&full, full.problem.x0.to_vec(), SqpSettings::default(), 200).unwrap();
+    assert!(free.converged);
+    let needed = full.evaluations.load(Ordering::SeqCst);
+    assert!(needed > 20, "{needed}");
+    for budget in [5, 6, 9, 10, 11, 17, needed - 2, needed - 1] {
+        let p = counted(71);
+        let settings = SqpSettings {
+            max_evaluations: Some(budget),
+            ..SqpSettings::default()
+        };
+        let out = sqp(&p, p.problem.x0.to_vec(), settings, 200).unwrap();
+        let made = p.evaluations.load(Ordering::SeqCst);
+        assert!(made <= budget, "budget {budget}: {made} evaluations");
+        assert_eq!(out.evaluations, made, "budget {budget}");
+        assert!(!out.converged, "budget {budget}");
+        assert_eq!(out.termination, BUDGET_SPENT, "budget {budget}");
+        assert!(out.values.f.is_finite());
+    }
+    // Below the start and its derivatives, the run is refused, not started.
+    let p = counted(71);
+    let settings = SqpSettings {
+        max_evaluations: Some(4),
+        ..SqpSettings::default()
+    };
+    assert!(sqp(&p, p.problem.x0.to_vec(), settings, 200).is_err());
+    assert_eq!(p.evaluations.load(Ordering::SeqCst), 0);
+}
+
+#[test]
+fn the_derivative_free_methods_never_evaluate_beyond_their_budget() {
+    for inner in [
+        Inner::NelderMead { step: 0.1 },
+        Inner::ParticleSwarm {
+            particles: 10,
+            seed: 3,
+        },
+    ] {
+        for budget in [1, 7, 50, 333] {
+            let p = counted(71);
+            let settings = AugLagSettings {
+                inner,
+                max_evaluations: budget,
+                ..AugLagSettings::default()
+            };
+            let out = auglag(&p, p.problem.x0.to_vec(), settings).unwrap();
+            let made = p.evaluations.load(Ordering::SeqCst);
+            assert!(made <= budget, "{inner:?}, budget {budget}: {made}");
+            assert_eq!(out.termination, BUDGET_SPENT, "{inner:?}, budget {budget}");
+        }
+    }
+}
+
+fn ring(
+    body: &str,
+) -> (
+    OptimisationRequest,
+    ringpack_optim::ring::OptimisationResult,
+) {
+    let req: OptimisationRequest = serde_json::from_str(body).unwrap();
+    let r = optimise(&req, |_, _| {}).unwrap_or_else(|e| panic!("{body}: {e:?}"));
+    (req, r)
+}
+
+#[test]
+fn every_method_keeps_the_budget_on_the_ring() {
+    // The README's two variables (tension and crown height: 5 evaluations for
+    // the SQP's start and its central differences) and a budget that stops each
+    // method before it converges.
+    let cases = [
+        (r#""method":"sqp""#, 10),
+        (r#""method":"nelder_mead""#, 12),
+        (r#""method":"particle_swarm","seed":1"#, 12),
+        (
+            r#""method":"sqp","pareto":{"objectives":["friction_power_w","blowby_l_per_min"],"points":2}"#,
+            16,
+        ),
+        (
+            r#""method":"nsga2","pareto":{"objectives":["friction_power_w","blowby_l_per_min"],"points":2}"#,
+            45,
+        ),
+    ];
+    for (method, budget) in cases {
+        let body = format!(
+            r#"{{"variables":{{"tension_n":{{}},"crown_height_um":{{}}}},"objective":"total_loss_power_w",
+               "constraints":[{{"field":"blowby_l_per_min","max":0.8}},{{"field":"min_film_um","min":0.12}}],
+               {method},"max_evaluations":{budget}}}"#
+        );
+        let (req, r) = ring(&body);
+        assert!(
+            r.evaluations <= req.budget(),
+            "{method}: {} evaluations of {budget}",
+            r.evaluations
+        );
+        if req.pareto.is_none() {
+            assert_eq!(
+                r.status,
+                Status::Stopped(BUDGET_SPENT.into()),
+                "{method}: {r:?}"
+            );
+            assert!(r.best.is_some(), "{method}");
+        }
+    }
+    // A budget below the method's first step is refused with the field named.
+    let body = r#"{"variables":{"tension_n":{},"crown_height_um":{}},"method":"nsga2",
+        "pareto":{"objectives":["friction_power_w","blowby_l_per_min"],"points":2},"max_evaluations":30}"#;
+    let req: OptimisationRequest = serde_json::from_str(body).unwrap();
+    let e = optimise(&req, |_, _| {}).unwrap_err();
+    assert_eq!(e.field, "max_evaluations", "{e:?}");
+}
