@@ -17,7 +17,9 @@
 //!    eq. 18.51, the constraints re-linearised with their values at x + d;
 //!    `LineSearch`);
 //! 4. the derivatives at the new point by finite differences ([`crate::fd`],
-//!    parallel; `iterate_at`), and Powell's damped BFGS update of B with the
+//!    parallel; `iterate_at`; a point whose differences fail is rejected as a
+//!    failed trial point is, and the search backs off from it), and Powell's
+//!    damped BFGS update of B with the
 //!    Lagrangian's gradient change (Procedure 18.2), which keeps B positive
 //!    definite (`damped_bfgs`);
 //! 5. the infeasibility, convergence and vanished-step tests below.
@@ -497,7 +499,11 @@ impl<O: Nlp> LineSearch<'_, O> {
 
     /// Armijo backtracking from alpha = 1/2, halving down to `min_step`.
     fn backtrack(&self, evals: &mut usize) -> Option<Accepted> {
-        let mut alpha = 0.5;
+        self.backtrack_from(0.5, evals)
+    }
+
+    /// Armijo backtracking from `alpha`, halving down to `min_step`.
+    fn backtrack_from(&self, mut alpha: f64, evals: &mut usize) -> Option<Accepted> {
         while alpha >= self.settings.min_step && !self.spent.get() {
             let xa = self.local.at(self.d, alpha);
             if let Some(va) = self.point(&xa, evals) {
@@ -580,15 +586,25 @@ fn trial<O: Nlp>(
         spent: std::cell::Cell::new(false),
     };
     let mut evals = 0usize;
-    let accepted = search.run(&mut evals);
-    let next = match accepted {
-        None => None,
-        Some((x, values, alpha)) => {
-            let bounds = (&local.lower[..], &local.upper[..]);
-            let multipliers = (step.lambda, step.nu);
-            let (new, n_fd) = iterate_at(p, (x, values), multipliers, bounds, &settings.fd)?;
-            evals += n_fd;
-            Some((new, alpha))
+    let mut accepted = search.run(&mut evals);
+    let bounds = (&local.lower[..], &local.upper[..]);
+    // A point whose derivatives cannot be had (a difference point fails or is
+    // not finite) is rejected as a failed trial point is: the step backs off
+    // from it. Its differences are counted as spent.
+    let next = loop {
+        let Some((x, values, alpha)) = accepted else {
+            break None;
+        };
+        let multipliers = (step.lambda.clone(), step.nu.clone());
+        match iterate_at(p, (x, values), multipliers, bounds, &settings.fd) {
+            Ok((new, n_fd)) => {
+                evals += n_fd;
+                break Some((new, alpha));
+            }
+            Err(_) => {
+                evals += fd::cost(it.x.len(), &settings.fd);
+                accepted = search.backtrack_from(0.5 * alpha, &mut evals);
+            }
         }
     };
     Ok(Trial {

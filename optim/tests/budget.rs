@@ -1,6 +1,7 @@
-//! The evaluation budget holds for every method (issue 17): no evaluation beyond
-//! `max_evaluations`, and a run the budget stops says so and returns its best
-//! point.
+//! How the optimisers spend evaluations (issue 17): the budget holds for every
+//! method (no evaluation beyond `max_evaluations`; a run the budget stops says
+//! so and returns its best point), and a point whose derivatives fail is
+//! rejected as a failed trial point is, never the end of the run.
 
 use ringpack_optim::auglag::{minimise as auglag, AugLagSettings, Inner};
 use ringpack_optim::hs::{problems, Hs};
@@ -155,4 +156,50 @@ fn every_method_keeps_the_budget_on_the_ring() {
     let req: OptimisationRequest = serde_json::from_str(body).unwrap();
     let e = optimise(&req, |_, _| {}).unwrap_err();
     assert_eq!(e.field, "max_evaluations", "{e:?}");
+}
+
+/// min (x0 - 0.3)^2 - x1 subject to x1 <= 0.75, over [0, 1]^2 (optimum (0.3,
+/// 0.75), f -0.75), whose model refuses every point beyond the constraint,
+/// x1 > 0.75: the forward difference of x1 at the optimum is such a point.
+struct Edge;
+
+impl Nlp for Edge {
+    fn dim(&self) -> usize {
+        2
+    }
+    fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        (vec![0.0; 2], vec![1.0; 2])
+    }
+    fn n_ineq(&self) -> usize {
+        1
+    }
+    fn n_eq(&self) -> usize {
+        0
+    }
+    fn evaluate(&self, x: &[f64]) -> Result<Values, String> {
+        if x[1] > 0.75 {
+            return Err(format!("x1 = {} is refused", x[1]));
+        }
+        Ok(Values {
+            f: (x[0] - 0.3).powi(2) - x[1],
+            ineq: vec![x[1] - 0.75],
+            eq: vec![],
+        })
+    }
+}
+
+#[test]
+fn a_point_whose_derivatives_fail_is_rejected_not_the_run() {
+    // The line search lands on the constraint, where the forward difference of
+    // x1 is refused: the step backs off from that point as from a failed trial
+    // point, and the run ends near the optimum instead of failing.
+    let settings = SqpSettings {
+        max_evaluations: Some(400),
+        ..SqpSettings::default()
+    };
+    let out = sqp(Edge, vec![0.5, 0.2], settings, 100).expect("the run ends, not errs");
+    assert!(out.max_violation <= 1e-9, "{out:?}");
+    assert!((out.values.f + 0.75).abs() < 1e-6, "{out:?}");
+    assert!((out.x[0] - 0.3).abs() < 1e-3, "{out:?}");
+    assert!(out.evaluations <= 400);
 }
