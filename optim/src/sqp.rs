@@ -31,9 +31,12 @@
 //! B reset, when the line search cannot decrease the merit, when the elastic
 //! subproblem has not reduced the violation by 1 % `INFEASIBLE_STREAK` times in
 //! a row (the constraints look infeasible), when a feasible step vanishes, when
-//! the evaluation budget would not hold the next trial point and its
-//! derivatives (`max_evaluations`: no evaluation beyond it; the best feasible
-//! iterate returned where the last is not feasible), or at the iteration limit.
+//! the full step's predicted merit decrease is within ten times the
+//! evaluations' noise (`FdSettings::noise`: no line search can measure it; not
+//! for an elastic step), when the evaluation budget would not hold the next
+//! trial point and its derivatives (`max_evaluations`: no evaluation beyond
+//! it), or at the iteration limit. A run stopped short of convergence at a
+//! point that is not feasible returns its best feasible iterate.
 //! Every result reports both figures, the evaluations and the iterations.
 
 use crate::fd::{self, Derivatives, FdSettings};
@@ -49,6 +52,11 @@ const MAX_ELASTIC_PENALTY: f64 = 1e6;
 /// Elastic iterations in a row without the violation falling by 1 % after which
 /// the constraints are taken as infeasible.
 const INFEASIBLE_STREAK: usize = 4;
+/// How many times the evaluations' noise (`FdSettings::noise` of max(1, |phi|))
+/// the full step's predicted merit decrease must be for a line search to be
+/// able to see it: two noisy values are compared, and Armijo's test asks for a
+/// share of the prediction.
+const NOISE_FLOOR_FACTOR: f64 = 10.0;
 
 /// The argmin state of the SQP: parameters and gradient are `Vec<f64>`.
 pub type SqpState = IterState<Vec<f64>, Vec<f64>, (), (), (), f64>;
@@ -574,12 +582,34 @@ fn trial<O: Nlp>(
     if penalty < 1.5 * mult {
         penalty = 1.5 * mult;
     }
+    // A step whose predicted decrease is within the evaluations' noise cannot
+    // be measured by any line search: stop here rather than spend evaluations
+    // on it (the noise floor, reported with its figures). Not for an elastic
+    // step: whether the constraints can be met is the infeasibility test's
+    // to say.
+    let merit = Merit::new(it, &step.d, penalty);
+    let floor = NOISE_FLOOR_FACTOR * settings.fd.noise * merit.phi0.abs().max(1.0);
+    if !step.elastic && merit.dphi.abs() <= floor {
+        return Ok(Trial {
+            next: None,
+            evaluations: 0,
+            penalty,
+            elastic: step.elastic,
+            failure: Some(format!(
+                "the noise floor is reached: the step's predicted decrease {:.1e} is within \
+                 {NOISE_FLOOR_FACTOR} times the evaluations' noise ({:.1e} of the merit {:.6e})",
+                -merit.dphi, settings.fd.noise, merit.phi0
+            )),
+            reset,
+            budget_spent: false,
+        });
+    }
     let search = LineSearch {
         p,
         local: &local,
         hessian: &hessian,
         d: &step.d,
-        merit: Merit::new(it, &step.d, penalty),
+        merit,
         settings,
         left,
         fd_cost: fd::cost(it.x.len(), &settings.fd),
@@ -935,9 +965,10 @@ pub fn minimise_observed<O: Nlp>(
         termination,
         history: solver.history.clone(),
     };
-    // Stopped by the budget at a point that is not feasible: the best feasible
-    // iterate instead (its KKT residual is not the last one's: none reported).
-    if out.termination == BUDGET_SPENT && !out.feasible {
+    // Stopped (the budget, the noise floor, a failed search) at a point that is
+    // not feasible: the best feasible iterate instead (its KKT residual is not
+    // the last one's: none reported).
+    if !out.converged && !out.feasible {
         if let Some((x, values, viol)) = &solver.best_feasible {
             out.x = x.clone();
             out.values = values.clone();

@@ -203,3 +203,64 @@ fn a_point_whose_derivatives_fail_is_rejected_not_the_run() {
     assert!((out.x[0] - 0.3).abs() < 1e-3, "{out:?}");
     assert!(out.evaluations <= 400);
 }
+
+/// min (x0 - 1)^2 + (x1 - 2)^2 plus a deterministic noise of 1e-7 (a hash of
+/// the point's bits, in [-1e-7, 1e-7]), unconstrained over [-5, 5]^2: a solver
+/// with tolerances, seen from outside.
+struct Noisy;
+
+impl Nlp for Noisy {
+    fn dim(&self) -> usize {
+        2
+    }
+    fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        (vec![-5.0; 2], vec![5.0; 2])
+    }
+    fn n_ineq(&self) -> usize {
+        0
+    }
+    fn n_eq(&self) -> usize {
+        0
+    }
+    fn evaluate(&self, x: &[f64]) -> Result<Values, String> {
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        for v in x {
+            h = (h ^ v.to_bits()).wrapping_mul(0x0000_0100_0000_01b3);
+        }
+        let noise = 1e-7 * ((h >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0);
+        Ok(Values {
+            f: (x[0] - 1.0).powi(2) + (x[1] - 2.0).powi(2) + noise,
+            ineq: vec![],
+            eq: vec![],
+        })
+    }
+}
+
+#[test]
+fn a_step_below_the_noise_floor_stops_the_run_and_says_so() {
+    // Told the noise (1e-7), the SQP stops where its step's predicted decrease
+    // is within the noise rather than searching along steps no line search can
+    // measure; the point is as close to the optimum as the noise allows
+    // (|x - x*| ~ sqrt(noise)).
+    let settings = SqpSettings {
+        fd: ringpack_optim::fd::FdSettings {
+            scheme: ringpack_optim::fd::Scheme::Central,
+            noise: 1e-7,
+        },
+        ..SqpSettings::default()
+    };
+    let out = sqp(Noisy, vec![-3.0, 4.0], settings, 200).unwrap();
+    assert!(
+        out.termination.starts_with("the noise floor is reached"),
+        "{out:?}"
+    );
+    assert!(!out.converged);
+    assert!(
+        (out.x[0] - 1.0).abs() < 1e-2 && (out.x[1] - 2.0).abs() < 1e-2,
+        "{out:?}"
+    );
+    assert!(out.values.f < 1e-5, "{out:?}");
+    // Without the test the run went on to 110 evaluations (7 iterations), its
+    // last steps lost in the noise, until the step vanished.
+    assert!(out.evaluations <= 30, "{out:?}");
+}
