@@ -107,6 +107,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
          Evaluations in all: ours {ours}, SLSQP {theirs}.\n"
     )?;
     ring_sections(&mut md, &root)?;
+    md.push_str(&hand_kept_pack_section(&root.join("docs/optimisation.md")));
     std::fs::write(root.join("docs/optimisation.md"), md)?;
     eprintln!("wrote docs/optimisation.md");
     Ok(())
@@ -475,4 +476,13 @@ fn plot_fronts(path: &Path, pts: &[(f64, f64)], pn: &[(f64, f64)]) -> Result<(),
         .draw()?;
     area.present()?;
     Ok(())
+}
+
+/// The pack's section of the existing `optimisation.md` (issue 16: its runs are
+/// the CLI commands it quotes, kept by hand), carried over unchanged to the end
+/// of the file (empty if the file has none).
+fn hand_kept_pack_section(path: &std::path::Path) -> String {
+    let old = std::fs::read_to_string(path).unwrap_or_default();
+    old.find("\n## The pack:")
+        .map_or_else(String::new, |start| old[start + 1..].to_string())
 }
