@@ -66,6 +66,56 @@ pub trait Nlp: Sync {
     }
 }
 
+/// A problem that counts the points it evaluates (every call, from any
+/// thread): what a run spent, seen from the problem's side.
+#[derive(Debug)]
+pub struct Counted<P> {
+    /// The problem.
+    pub problem: P,
+    evaluations: std::sync::atomic::AtomicUsize,
+}
+
+impl<P> Counted<P> {
+    /// `problem`, none of its points evaluated yet.
+    pub fn new(problem: P) -> Self {
+        Self {
+            problem,
+            evaluations: std::sync::atomic::AtomicUsize::new(0),
+        }
+    }
+
+    /// Points evaluated so far.
+    pub fn evaluations(&self) -> usize {
+        self.evaluations.load(std::sync::atomic::Ordering::SeqCst)
+    }
+}
+
+impl<P: Nlp> Nlp for Counted<P> {
+    fn dim(&self) -> usize {
+        self.problem.dim()
+    }
+    fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        self.problem.bounds()
+    }
+    fn n_ineq(&self) -> usize {
+        self.problem.n_ineq()
+    }
+    fn n_eq(&self) -> usize {
+        self.problem.n_eq()
+    }
+    fn anchor(&self, x: Option<&[f64]>) {
+        self.problem.anchor(x)
+    }
+    fn cancelled(&self) -> bool {
+        self.problem.cancelled()
+    }
+    fn evaluate(&self, x: &[f64]) -> Result<Values, String> {
+        self.evaluations
+            .fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+        self.problem.evaluate(x)
+    }
+}
+
 /// x projected onto the bounds.
 pub fn project(x: &[f64], lower: &[f64], upper: &[f64]) -> Vec<f64> {
     x.iter()

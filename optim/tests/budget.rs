@@ -5,41 +5,12 @@
 
 use ringpack_optim::auglag::{minimise as auglag, AugLagSettings, Inner};
 use ringpack_optim::hs::{problems, Hs};
-use ringpack_optim::nlp::{Nlp, Values, BUDGET_SPENT};
+use ringpack_optim::nlp::{Counted, Nlp, Values, BUDGET_SPENT};
 use ringpack_optim::ring::{optimise, OptimisationRequest, Status};
 use ringpack_optim::sqp::{minimise as sqp, SqpSettings};
-use std::sync::atomic::{AtomicUsize, Ordering};
 
-/// A test problem that counts the points it evaluates.
-struct Counted {
-    problem: Hs,
-    evaluations: AtomicUsize,
-}
-
-impl Nlp for Counted {
-    fn dim(&self) -> usize {
-        self.problem.dim()
-    }
-    fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
-        self.problem.bounds()
-    }
-    fn n_ineq(&self) -> usize {
-        self.problem.n_ineq()
-    }
-    fn n_eq(&self) -> usize {
-        self.problem.n_eq()
-    }
-    fn evaluate(&self, x: &[f64]) -> Result<Values, String> {
-        self.evaluations.fetch_add(1, Ordering::SeqCst);
-        self.problem.evaluate(x)
-    }
-}
-
-fn counted(number: u32) -> Counted {
-    Counted {
-        problem: problems().into_iter().find(|p| p.number == number).unwrap(),
-        evaluations: AtomicUsize::new(0),
-    }
+fn counted(number: u32) -> Counted<Hs> {
+    Counted::new(problems().into_iter().find(|p| p.number == number).unwrap())
 }
 
 #[test]
@@ -50,7 +21,7 @@ fn the_sqp_never_evaluates_beyond_its_budget() {
     let full = counted(71);
     let free = sqp(&full, full.problem.x0.to_vec(), SqpSettings::default(), 200).unwrap();
     assert!(free.converged);
-    let needed = full.evaluations.load(Ordering::SeqCst);
+    let needed = full.evaluations();
     assert!(needed > 20, "{needed}");
     for budget in [5, 6, 9, 10, 11, 17, needed - 2, needed - 1] {
         let p = counted(71);
@@ -59,7 +30,7 @@ fn the_sqp_never_evaluates_beyond_its_budget() {
             ..SqpSettings::default()
         };
         let out = sqp(&p, p.problem.x0.to_vec(), settings, 200).unwrap();
-        let made = p.evaluations.load(Ordering::SeqCst);
+        let made = p.evaluations();
         assert!(made <= budget, "budget {budget}: {made} evaluations");
         assert_eq!(out.evaluations, made, "budget {budget}");
         assert!(!out.converged, "budget {budget}");
@@ -73,7 +44,7 @@ fn the_sqp_never_evaluates_beyond_its_budget() {
         ..SqpSettings::default()
     };
     assert!(sqp(&p, p.problem.x0.to_vec(), settings, 200).is_err());
-    assert_eq!(p.evaluations.load(Ordering::SeqCst), 0);
+    assert_eq!(p.evaluations(), 0);
 }
 
 #[test]
@@ -93,7 +64,7 @@ fn the_derivative_free_methods_never_evaluate_beyond_their_budget() {
                 ..AugLagSettings::default()
             };
             let out = auglag(&p, p.problem.x0.to_vec(), settings).unwrap();
-            let made = p.evaluations.load(Ordering::SeqCst);
+            let made = p.evaluations();
             assert!(made <= budget, "{inner:?}, budget {budget}: {made}");
             assert_eq!(out.termination, BUDGET_SPENT, "{inner:?}, budget {budget}");
         }

@@ -3,34 +3,8 @@
 
 use ringpack_optim::auglag::{minimise, AugLagSettings, Inner};
 use ringpack_optim::hs::problems;
-use ringpack_optim::nlp::{Nlp, Values};
+use ringpack_optim::nlp::{Counted, Nlp, Values};
 use std::sync::atomic::{AtomicUsize, Ordering};
-
-/// A problem that counts the points it evaluates: a run resumed from a
-/// checkpoint evaluates only the points after it.
-struct Counted<P> {
-    problem: P,
-    evaluations: AtomicUsize,
-}
-
-impl<P: Nlp> Nlp for Counted<P> {
-    fn dim(&self) -> usize {
-        self.problem.dim()
-    }
-    fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
-        self.problem.bounds()
-    }
-    fn n_ineq(&self) -> usize {
-        self.problem.n_ineq()
-    }
-    fn n_eq(&self) -> usize {
-        self.problem.n_eq()
-    }
-    fn evaluate(&self, x: &[f64]) -> Result<Values, String> {
-        self.evaluations.fetch_add(1, Ordering::SeqCst);
-        self.problem.evaluate(x)
-    }
-}
 
 fn hs(n: u32) -> ringpack_optim::hs::Hs {
     problems().into_iter().find(|p| p.number == n).unwrap()
@@ -119,10 +93,7 @@ fn a_derivative_free_run_resumes_from_its_checkpoint() {
     )
     .unwrap();
     assert_eq!(part.iterations, 2);
-    let counted = Counted {
-        problem: p,
-        evaluations: AtomicUsize::new(0),
-    };
+    let counted = Counted::new(p);
     let resumed = minimise_with(
         &counted,
         p.x0.to_vec(),
@@ -132,10 +103,7 @@ fn a_derivative_free_run_resumes_from_its_checkpoint() {
     .unwrap();
     assert_eq!(resumed, whole);
     // The points before the checkpoint are not evaluated again.
-    assert_eq!(
-        counted.evaluations.load(Ordering::SeqCst),
-        whole.evaluations - part.evaluations
-    );
+    assert_eq!(counted.evaluations(), whole.evaluations - part.evaluations);
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

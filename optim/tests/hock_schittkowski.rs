@@ -2,48 +2,9 @@
 //! and violation <= 1e-6 from the collection's starts, several of them
 //! infeasible, with equality constraints among them.
 
-use ringpack_optim::hs::{problems, Hs};
-use ringpack_optim::nlp::{Nlp, Values};
+use ringpack_optim::hs::problems;
+use ringpack_optim::nlp::Counted;
 use ringpack_optim::sqp::{minimise, SqpSettings};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
-/// A problem that counts the points it evaluates: a run resumed from a
-/// checkpoint evaluates only the points after it.
-struct Counted {
-    problem: Hs,
-    evaluations: AtomicUsize,
-}
-
-impl Counted {
-    fn new(problem: Hs) -> Self {
-        Self {
-            problem,
-            evaluations: AtomicUsize::new(0),
-        }
-    }
-    fn evaluations(&self) -> usize {
-        self.evaluations.load(Ordering::SeqCst)
-    }
-}
-
-impl Nlp for Counted {
-    fn dim(&self) -> usize {
-        self.problem.dim()
-    }
-    fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
-        self.problem.bounds()
-    }
-    fn n_ineq(&self) -> usize {
-        self.problem.n_ineq()
-    }
-    fn n_eq(&self) -> usize {
-        self.problem.n_eq()
-    }
-    fn evaluate(&self, x: &[f64]) -> Result<Values, String> {
-        self.evaluations.fetch_add(1, Ordering::SeqCst);
-        self.problem.evaluate(x)
-    }
-}
 
 #[test]
 fn the_sqp_solves_the_hock_schittkowski_problems() {
