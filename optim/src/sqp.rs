@@ -137,8 +137,8 @@ pub struct Sqp {
     /// One entry per iterate, the start included.
     pub history: Vec<HistoryEntry>,
     /// The feasible iterate (to the accepted violation, [`Outcome::feasible`])
-    /// of least objective so far: what a run the budget stops returns where its
-    /// last iterate is not feasible.
+    /// of least objective so far: what a run stopped short of convergence
+    /// returns where its last iterate is not feasible.
     #[serde(default)]
     best_feasible: Option<(Vec<f64>, Values, f64)>,
 }
