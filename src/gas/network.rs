@@ -423,7 +423,10 @@ impl GasStep {
             eta: input.flank_oil_viscosity_pa_s,
             p_cyl,
             p_cc: input.crankcase_pa,
-            crown_m: input.geometry.distance_from_tdc_m(crank),
+            // Only the ports' areas need the crown's position.
+            crown_m: pack
+                .ports
+                .map_or(0.0, |_| input.geometry.distance_from_tdc_m(crank)),
             dt,
             face: input.face_load,
         };
